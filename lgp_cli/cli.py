@@ -1,0 +1,118 @@
+"""The `lgp` command line. The only place where errors become exit statuses.
+
+Exit status: 0 success, 1 a check failed (e.g. verify), 2 bad input, 3 no plan found.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+import click
+
+from . import __version__
+from .errors import LangError, LgpError
+from .lang.domain import Domain, load_domain
+from .lang.scene import Scene, load_scene
+from .logic.problem import Problem, make_problem
+from .logic.skeletons import ExpansionStats, enumerate_skeletons
+
+EXIT_BAD_INPUT = 2
+
+
+def _fail(error: LgpError) -> None:
+    positioned = isinstance(error, LangError) and error.pos is not None
+    click.echo(str(error) if positioned else f"error: {error}", err=True)
+    sys.exit(EXIT_BAD_INPUT)
+
+
+def _load(scene_path: str, domain_path: str) -> Problem:
+    try:
+        scene: Scene = load_scene(scene_path)
+        domain: Domain = load_domain(domain_path)
+        problem = make_problem(scene, domain)
+    except LgpError as exc:
+        _fail(exc)
+    for warning in (*scene.warnings, *domain.warnings):
+        click.echo(f"warning: {warning}", err=True)
+    return problem
+
+
+_existing = click.Path(exists=True, dir_okay=False)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="lgp")
+def main() -> None:
+    """Logic-Geometric Programming: plan with tools, and make tools."""
+
+
+@main.command()
+@click.argument("scene", type=_existing)
+@click.argument("domain", type=_existing)
+def check(scene: str, domain: str) -> None:
+    """Load SCENE and DOMAIN; list frames, objects, initial facts and the decisions available at the start."""
+    problem = _load(scene, domain)
+    frames = problem.scene.frames
+    robot_links = {link for r in problem.scene.robots for link in r.links}
+    joints = [f for f in frames.values() if f.joint is not None and f.joint.type.dofs > 0]
+    click.echo(f"scene   {scene}: {len(frames)} frames ({len(robot_links)} robot links), "
+               f"{len(joints)} moving joints")
+    for robot in problem.scene.robots:
+        click.echo(f"robot   {robot.name}: {robot.urdf}")
+    click.echo("frames with logic tags:")
+    for frame in problem.scene.logical_frames():
+        shape = f"{frame.shape.type.name} {list(frame.shape.size)}" if frame.shape else "no shape"
+        parent = frame.parent or "world"
+        click.echo(f"  {frame.name:<14} on {parent:<14} {shape:<34} {{{', '.join(frame.logical)}}}")
+    objects = sorted({f.name for f in problem.scene.logical_frames() if "object" in f.logical})
+    click.echo(f"objects: {', '.join(objects) if objects else '(none)'}")
+    click.echo(f"domain  {domain}: {len(problem.domain.decisions)} decision rules, {len(problem.domain.rules)} "
+               f"world rules, {len(problem.domain.quit_rules)} goal rules")
+    facts = problem.logic.facts_text(problem.start)
+    click.echo(f"initial facts ({len(facts)}):")
+    for fact in facts:
+        click.echo(f"  {fact}")
+    successors = problem.logic.successors(problem.start)
+    click.echo(f"decisions at the start ({len(successors)}):")
+    for succ in successors:
+        geometry = " ".join(str(g) for g in succ.geometry)
+        click.echo(f"  {succ.decision}" + (f"   -> {geometry}" if geometry else "") + ("   [goal]" if succ.quit else ""))
+
+
+@main.command()
+@click.argument("scene", type=_existing)
+@click.argument("domain", type=_existing)
+@click.option("--depth", "-d", type=click.IntRange(1, 12), default=3, show_default=True,
+              help="Longest plan, in actions.")
+@click.option("--limit", "-k", type=click.IntRange(1), default=None, help="Stop after K plans.")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document instead of text.")
+def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: bool) -> None:
+    """List the symbolic plans that reach the goal within DEPTH actions, shortest first."""
+    problem = _load(scene, domain)
+    stats = ExpansionStats()
+    start = time.perf_counter()
+    found = []
+    for skeleton in enumerate_skeletons(problem.logic, problem.start, depth, stats):
+        found.append(skeleton)
+        if limit is not None and len(found) >= limit:
+            break
+    seconds = time.perf_counter() - start
+    if as_json:
+        doc = {
+            "scene": scene, "domain": domain, "depth": depth, "limit": limit, "count": len(found),
+            "seconds": seconds, "expanded": stats.expanded, "generated": stats.generated,
+            "skeletons": [{"actions": list(s.decisions),
+                           "geometry": [[str(g) for g in step.geometry] for step in s.steps]} for s in found],
+        }
+        click.echo(json.dumps(doc, indent=2))
+        return
+    for skeleton in found:
+        click.echo(str(skeleton))
+    more = " (limit reached)" if limit is not None and len(found) >= limit else ""
+    click.echo(f"# {len(found)} skeletons{more} of depth <= {depth} in {seconds:.3f} s "
+               f"({stats.expanded} nodes expanded, {stats.generated} generated)", err=False)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

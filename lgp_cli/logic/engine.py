@@ -1,0 +1,450 @@
+"""The symbolic engine: states as sets of integer tuples, compiled rules, grounding and transitions.
+
+Semantics follow RAI's FOL world: matching with ANY and values, all-different grounding, effects
+that add or delete by pattern, tagged facts that live one decision step, world rules chained to a
+fixpoint after every decision, QUIT on the fact (QUIT). A fact is an atom `(tag, t0, t1, ...)` of
+symbol ids (tag 0 = untagged); constants are numbered in declaration order, so sorting ids gives
+declaration order, which fixes the order of decisions independent of hashing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterable, Sequence
+
+from ..errors import LogicError
+from ..lang.domain import KEYWORDS, Domain, Literal, Rule
+from ..lang.vocabulary import GeoLiteral, is_geometric_tag, komo_to_geo
+
+Atom = tuple[int, ...]
+NO_TAG = 0
+
+
+@dataclass(frozen=True)
+class Decision:
+    """A ground action: rule name and constants, e.g. (grasp baxterR stick)."""
+
+    rule: str
+    args: tuple[str, ...]
+
+    def __str__(self) -> str:
+        return f"({' '.join((self.rule, *self.args))})"
+
+
+class State:
+    """An immutable fact set; `values` holds the non-boolean values of valued facts."""
+
+    __slots__ = ("facts", "values", "_index", "_hash")
+
+    def __init__(self, facts: frozenset[Atom], values: dict[Atom, float | str] | None = None) -> None:
+        self.facts = facts
+        self.values = values or {}
+        self._index: dict | None = None
+        self._hash: int | None = None
+
+    def index(self) -> dict:
+        """Atoms grouped by (tag, first term, length) and by (tag, length)."""
+        if self._index is None:
+            self._index = _build_index(self.facts)
+        return self._index
+
+    def untagged(self) -> frozenset[Atom]:
+        return frozenset(a for a in self.facts if a[0] == NO_TAG)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, State) and self.facts == other.facts and self.values == other.values
+
+    def __hash__(self) -> int:
+        if self._hash is None:
+            self._hash = hash((self.facts, tuple(sorted(self.values.items()))))
+        return self._hash
+
+    def __len__(self) -> int:
+        return len(self.facts)
+
+    def __repr__(self) -> str:
+        return f"State({len(self.facts)} facts)"
+
+
+def _build_index(facts: Iterable[Atom]) -> dict:
+    index: dict = {}
+    for atom in facts:
+        n = len(atom)
+        key = (atom[0], atom[1], n)
+        bucket = index.get(key)
+        if bucket is None:
+            index[key] = [atom]
+        else:
+            bucket.append(atom)
+        key2 = (atom[0], n)
+        bucket = index.get(key2)
+        if bucket is None:
+            index[key2] = [atom]
+        else:
+            bucket.append(atom)
+    return index
+
+
+@dataclass(frozen=True)
+class _CLit:
+    """A compiled literal: a pattern of ids, variables as -1-i, wildcards as the ANY id."""
+
+    pattern: Atom
+    value: bool | float | str
+    negated: bool
+    variables: tuple[int, ...]  # variable indices appearing, in order of first appearance
+    has_any: bool
+    source: Literal
+
+    @property
+    def key(self) -> tuple:
+        return (self.pattern[0], self.pattern[1], len(self.pattern)) if self.pattern[1] >= 0 else \
+            (self.pattern[0], len(self.pattern))
+
+
+@dataclass(frozen=True)
+class _CRule:
+    rule: Rule
+    name_id: int
+    n_vars: int
+    ground_checks: tuple[_CLit, ...]  # literals without variables
+    positives: tuple[_CLit, ...]  # positive literals with variables, in join order
+    negatives_after: tuple[tuple[_CLit, ...], ...]  # negated literals checked after positive i
+    eff: tuple[_CLit, ...]
+
+
+@dataclass(frozen=True)
+class Successor:
+    decision: Decision
+    state: State
+    geometry: tuple[GeoLiteral, ...]
+    quit: bool
+
+
+@dataclass
+class _Work:
+    """A state under construction: a mutable fact set with an index kept in step."""
+
+    facts: set
+    values: dict
+    index: dict = field(default_factory=dict)
+    changed: bool = False
+
+    @classmethod
+    def from_state(cls, state: State, keep_tagged: bool) -> "_Work":
+        facts = set(state.facts) if keep_tagged else {a for a in state.facts if a[0] == NO_TAG}
+        values = {a: v for a, v in state.values.items() if a in facts}
+        work = cls(facts, values)
+        work.index = {k: set(v) for k, v in _build_index(facts).items()}
+        return work
+
+    def add(self, atom: Atom, value: bool | float | str) -> None:
+        if atom in self.facts:
+            if value is not True and self.values.get(atom, True) != value:
+                self.values[atom] = value
+                self.changed = True
+            elif value is True and atom in self.values:
+                del self.values[atom]
+                self.changed = True
+            return
+        self.facts.add(atom)
+        if value is not True:
+            self.values[atom] = value
+        n = len(atom)
+        self.index.setdefault((atom[0], atom[1], n), set()).add(atom)
+        self.index.setdefault((atom[0], n), set()).add(atom)
+        self.changed = True
+
+    def remove(self, atom: Atom) -> None:
+        if atom not in self.facts:
+            return
+        self.facts.discard(atom)
+        self.values.pop(atom, None)
+        n = len(atom)
+        self.index[(atom[0], atom[1], n)].discard(atom)
+        self.index[(atom[0], n)].discard(atom)
+        self.changed = True
+
+    def freeze(self) -> State:
+        return State(frozenset(self.facts), dict(self.values))
+
+
+class Logic:
+    """A domain compiled against a set of constants (the scene's frames and tags)."""
+
+    def __init__(self, domain: Domain, extra_symbols: Sequence[str] = ()) -> None:
+        self.domain = domain
+        self.names: list[str] = [""]
+        self.ids: dict[str, int] = {"": NO_TAG}
+        for name in (*domain.symbols, *KEYWORDS, "decision", *extra_symbols):
+            self.intern(name)
+        self._collect_names(domain)
+        self.any_id = self.ids["ANY"]
+        self.quit_atom: Atom = (NO_TAG, self.ids["QUIT"])
+        self.decision_tag = self.ids["decision"]
+        self.geo_tags = frozenset(i for n, i in self.ids.items() if n and is_geometric_tag(n))
+        self.decision_rules = tuple(self._compile(r) for r in domain.decisions)
+        self.world_rules = tuple(self._compile(r) for r in domain.rules)
+        self.reads_tags = any(lit.pattern[0] != NO_TAG for r in (*self.decision_rules, *self.world_rules)
+                              for lit in (*r.ground_checks, *r.positives, *(l for g in r.negatives_after for l in g)))
+        self._successor_cache: dict = {}
+
+    # -- symbols -----------------------------------------------------------------------
+    def intern(self, name: str) -> int:
+        sid = self.ids.get(name)
+        if sid is None:
+            sid = len(self.names)
+            self.ids[name] = sid
+            self.names.append(name)
+        return sid
+
+    def _collect_names(self, domain: Domain) -> None:
+        for lit in domain.start:
+            self.intern(lit.tag)
+            for t in lit.terms:
+                self.intern(t)
+        for rule in (*domain.decisions, *domain.rules):
+            self.intern(rule.name or "")
+            for lit in (*rule.pre, *rule.eff):
+                self.intern(lit.tag)
+                for t in lit.terms:
+                    if t not in rule.variables:
+                        self.intern(t)
+
+    def atom(self, terms: Sequence[str], tag: str = "") -> Atom:
+        return (self.intern(tag), *(self.intern(t) for t in terms))
+
+    def fact_text(self, atom: Atom, value: bool | float | str = True) -> str:
+        tag = self.names[atom[0]]
+        text = f"{tag}({' '.join(self.names[i] for i in atom[1:])})"
+        return text if value is True else f"{text}={value}"
+
+    def facts_text(self, state: State) -> list[str]:
+        return [self.fact_text(a, state.values.get(a, True)) for a in sorted(state.facts)]
+
+    # -- compiling ---------------------------------------------------------------------
+    def _compile_literal(self, lit: Literal, variables: tuple[str, ...]) -> _CLit:
+        pattern = [self.intern(lit.tag)]
+        seen: list[int] = []
+        for t in lit.terms:
+            if t in variables:
+                v = variables.index(t)
+                pattern.append(-1 - v)
+                if v not in seen:
+                    seen.append(v)
+            else:
+                pattern.append(self.intern(t))
+        return _CLit(tuple(pattern), lit.value, lit.negated, tuple(seen), self.ids["ANY"] in pattern[1:], lit)
+
+    def _compile(self, rule: Rule) -> _CRule:
+        lits = [self._compile_literal(l, rule.variables) for l in rule.pre]
+        ground = tuple(l for l in lits if not l.variables)
+        positives = [l for l in lits if l.variables and not l.negated]
+        negatives = [l for l in lits if l.variables and l.negated]
+        # join order: literals with a constant predicate and few variables first
+        order: list[_CLit] = []
+        bound: set[int] = set()
+        remaining = list(positives)
+        while remaining:
+            best = min(remaining, key=lambda l: (l.pattern[1] < 0, len(set(l.variables) - bound) == 0 and -1,
+                                                 len(set(l.variables) - bound)))
+            remaining.remove(best)
+            order.append(best)
+            bound.update(best.variables)
+        after: list[list[_CLit]] = [[] for _ in order]
+        for neg in negatives:
+            depth = 0
+            covered: set[int] = set()
+            for i, pos in enumerate(order):
+                covered.update(pos.variables)
+                if set(neg.variables) <= covered:
+                    depth = i
+                    break
+            else:  # pragma: no cover - the domain loader rejects unconstrained variables
+                raise LogicError(f"negated literal {neg.source} uses a variable no positive literal binds")
+            after[depth].append(neg)
+        eff = tuple(self._compile_literal(l, rule.variables) for l in rule.eff)
+        return _CRule(rule, self.intern(rule.name or ""), len(rule.variables), ground, tuple(order),
+                      tuple(tuple(a) for a in after), eff)
+
+    # -- matching ----------------------------------------------------------------------
+    def _holds_ground(self, lit: _CLit, facts, values, index) -> bool:
+        pattern = lit.pattern
+        if lit.has_any:
+            bucket = index.get(lit.key if pattern[1] != self.any_id else (pattern[0], len(pattern)), ())
+            any_id = self.any_id
+            found = any(all(p == any_id or p == a for p, a in zip(pattern, atom)) for atom in bucket)
+        else:
+            found = pattern in facts
+            if found and not lit.negated and lit.value is not True:
+                found = values.get(pattern, True) == lit.value
+        return not found if lit.negated else found
+
+    def groundings(self, crule: _CRule, facts, values, index) -> list[tuple[int, ...]]:
+        """All substitutions (constant ids in variable order) under which the precondition holds."""
+        for lit in crule.ground_checks:
+            if not self._holds_ground(lit, facts, values, index):
+                return []
+        n = crule.n_vars
+        if n == 0:
+            return [()]
+        positives = crule.positives
+        for lit in positives:  # quick reject: an empty bucket
+            if not index.get(lit.key):
+                return []
+        binding = [0] * n
+        out: list[tuple[int, ...]] = []
+        any_id = self.any_id
+        negatives_after = crule.negatives_after
+        depth_max = len(positives)
+
+        def substitute(pattern: Atom) -> Atom:
+            return tuple(binding[-1 - p] if p < 0 else p for p in pattern)
+
+        def negatives_ok(depth: int) -> bool:
+            for neg in negatives_after[depth]:
+                if not self._holds_ground(_CLit(substitute(neg.pattern), neg.value, True, (), neg.has_any,
+                                                neg.source), facts, values, index):
+                    return False
+            return True
+
+        def extend(depth: int) -> None:
+            if depth == depth_max:
+                out.append(tuple(binding))
+                return
+            lit = positives[depth]
+            pattern = lit.pattern
+            want_value = lit.value
+            for atom in index.get(lit.key, ()):
+                newly: list[int] = []
+                ok = True
+                for p, a in zip(pattern, atom):
+                    if p >= 0:
+                        if p != a and p != any_id:
+                            ok = False
+                            break
+                    else:
+                        v = -1 - p
+                        b = binding[v]
+                        if b:
+                            if b != a:
+                                ok = False
+                                break
+                        elif a in binding:  # all-different: a constant binds at most one variable
+                            ok = False
+                            break
+                        else:
+                            binding[v] = a
+                            newly.append(v)
+                if ok and want_value is not True and values.get(atom, True) != want_value:
+                    ok = False
+                if ok and negatives_ok(depth):
+                    extend(depth + 1)
+                for v in newly:
+                    binding[v] = 0
+
+        extend(0)
+        out.sort()
+        return out
+
+    # -- effects and chaining ----------------------------------------------------------
+    def _apply(self, crule: _CRule, binding: tuple[int, ...], work: _Work, geometry: list | None) -> None:
+        any_id = self.any_id
+        for lit in crule.eff:
+            atom = tuple(binding[-1 - p] if p < 0 else p for p in lit.pattern)
+            if lit.negated:
+                if lit.has_any:
+                    bucket = work.index.get((atom[0], atom[1], len(atom)) if atom[1] != any_id
+                                            else (atom[0], len(atom)), ())
+                    for fact in [f for f in bucket if all(p == any_id or p == a for p, a in zip(atom, f))]:
+                        work.remove(fact)
+                else:
+                    work.remove(atom)
+            else:
+                work.add(atom, lit.value)
+                if geometry is not None and atom[0] in self.geo_tags:
+                    geometry.append((atom, lit.value))
+
+    def _chain(self, work: _Work) -> None:
+        for _ in range(10000):
+            work.changed = False
+            for crule in self.world_rules:
+                for binding in self.groundings(crule, work.facts, work.values, work.index):
+                    self._apply(crule, binding, work, None)
+            if not work.changed:
+                return
+        raise LogicError("world rules do not reach a fixpoint (they undo each other's effects)")
+
+    # -- the public engine -------------------------------------------------------------
+    def initial_state(self, facts: Iterable[tuple[tuple[str, ...], bool | float | str]] = ()) -> State:
+        """START_STATE plus `facts` (terms, value), chained to a fixpoint."""
+        work = _Work(set(), {})
+        for lit in self.domain.start:
+            work.add(self.atom(lit.terms, lit.tag), lit.value)
+        for terms, value in facts:
+            work.add(self.atom(terms), value)
+        self._chain(work)
+        return work.freeze()
+
+    def with_facts(self, state: State, atoms: Iterable[Atom]) -> State:
+        """`state` plus untagged facts (e.g. learned INFEASIBLE facts), chained."""
+        work = _Work.from_state(state, keep_tagged=True)
+        for atom in atoms:
+            work.add(atom, True)
+        self._chain(work)
+        return work.freeze()
+
+    def is_quit(self, state: State) -> bool:
+        return self.quit_atom in state.facts
+
+    def decisions(self, state: State) -> list[tuple[_CRule, tuple[int, ...]]]:
+        index = state.index()
+        return [(cr, b) for cr in self.decision_rules for b in self.groundings(cr, state.facts, state.values, index)]
+
+    def decision_of(self, crule: _CRule, binding: tuple[int, ...]) -> Decision:
+        return Decision(crule.rule.name or "", tuple(self.names[i] for i in binding))
+
+    def apply(self, state: State, crule: _CRule, binding: tuple[int, ...]) -> Successor:
+        work = _Work.from_state(state, keep_tagged=False)
+        work.add((self.decision_tag, crule.name_id, *binding), True)
+        geometry: list = []
+        self._apply(crule, binding, work, geometry)
+        self._chain(work)
+        new = work.freeze()
+        return Successor(self.decision_of(crule, binding), new, self._geo_literals(geometry, new), self.is_quit(new))
+
+    def successors(self, state: State) -> list[Successor]:
+        """Every decision applicable in `state` with its next state; cached per state."""
+        key = state if self.reads_tags else state.untagged()
+        hit = self._successor_cache.get(key)
+        if hit is None:
+            hit = [self.apply(state, cr, b) for cr, b in self.decisions(state)]
+            self._successor_cache[key] = hit
+        return hit
+
+    def find_decision(self, state: State, decision: Decision) -> tuple[_CRule, tuple[int, ...]] | None:
+        for crule in self.decision_rules:
+            if crule.rule.name != decision.rule:
+                continue
+            for binding in self.groundings(crule, state.facts, state.values, state.index()):
+                if tuple(self.names[i] for i in binding) == decision.args:
+                    return crule, binding
+        return None
+
+    def _geo_literals(self, geometry: list, state: State) -> tuple[GeoLiteral, ...]:
+        out: list[GeoLiteral] = []
+        seen: set = set()
+        for atom, value in geometry:
+            if atom not in state.facts or atom in seen:
+                continue
+            seen.add(atom)
+            tag = self.names[atom[0]]
+            terms = tuple(self.names[i] for i in atom[1:])
+            if tag == "geo":
+                offset = float(value) if isinstance(value, float) and not isinstance(value, bool) else 0.0
+                out.append(GeoLiteral(terms[0], terms[1:], offset))
+            elif tag == "komo":
+                out.extend(komo_to_geo(terms[0], terms[1:]))
+            else:
+                out.extend(komo_to_geo(tag[4:], terms))
+        return tuple(out)
