@@ -293,28 +293,36 @@ class Logic:
             if not index.get(lit.key):
                 return []
         binding = [0] * n
-        out: list[tuple[int, ...]] = []
+        out: set[tuple[int, ...]] = set()  # a set: literals with ANY can yield one binding twice
         any_id = self.any_id
         negatives_after = crule.negatives_after
         depth_max = len(positives)
 
-        def substitute(pattern: Atom) -> Atom:
-            return tuple(binding[-1 - p] if p < 0 else p for p in pattern)
-
         def negatives_ok(depth: int) -> bool:
             for neg in negatives_after[depth]:
-                if not self._holds_ground(_CLit(substitute(neg.pattern), neg.value, True, (), neg.has_any,
-                                                neg.source), facts, values, index):
+                atom = tuple(binding[-1 - p] if p < 0 else p for p in neg.pattern)
+                if neg.has_any:
+                    bucket = index.get((atom[0], atom[1], len(atom)) if atom[1] != any_id
+                                       else (atom[0], len(atom)), ())
+                    if any(all(p == any_id or p == a for p, a in zip(atom, f)) for f in bucket):
+                        return False
+                elif atom in facts:
                     return False
             return True
 
         def extend(depth: int) -> None:
             if depth == depth_max:
-                out.append(tuple(binding))
+                out.add(tuple(binding))
                 return
             lit = positives[depth]
             pattern = lit.pattern
             want_value = lit.value
+            if not lit.has_any and all(binding[-1 - p] for p in pattern if p < 0):
+                atom = tuple(binding[-1 - p] if p < 0 else p for p in pattern)  # fully bound: look it up
+                if atom in facts and (want_value is True or values.get(atom, True) == want_value) \
+                        and negatives_ok(depth):
+                    extend(depth + 1)
+                return
             for atom in index.get(lit.key, ()):
                 newly: list[int] = []
                 ok = True
@@ -344,8 +352,7 @@ class Logic:
                     binding[v] = 0
 
         extend(0)
-        out.sort()
-        return out
+        return sorted(out)
 
     # -- effects and chaining ----------------------------------------------------------
     def _apply(self, crule: _CRule, binding: tuple[int, ...], work: _Work, geometry: list | None) -> None:
