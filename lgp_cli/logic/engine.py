@@ -9,7 +9,7 @@ declaration order, which fixes the order of decisions independent of hashing.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Iterable, Sequence
 
 from ..errors import LogicError
@@ -95,11 +95,8 @@ class _CLit:
     variables: tuple[int, ...]  # variable indices appearing, in order of first appearance
     has_any: bool
     source: Literal
-
-    @property
-    def key(self) -> tuple:
-        return (self.pattern[0], self.pattern[1], len(self.pattern)) if self.pattern[1] >= 0 else \
-            (self.pattern[0], len(self.pattern))
+    key: tuple = ()  # index bucket: (tag, predicate, length), or (tag, length) for a variable predicate
+    touch: tuple[int, int] = (0, 0)  # (tag, predicate) for change tracking; predicate -1 = any
 
 
 @dataclass(frozen=True)
@@ -111,6 +108,14 @@ class _CRule:
     positives: tuple[_CLit, ...]  # positive literals with variables, in join order
     negatives_after: tuple[tuple[_CLit, ...], ...]  # negated literals checked after positive i
     eff: tuple[_CLit, ...]
+    touch_exact: frozenset = frozenset()  # (tag, predicate) pairs its literals read or write
+    touch_tags: frozenset = frozenset()  # tags it reads or writes with a variable/ANY predicate
+
+    def concerns(self, changed: set) -> bool:
+        """Whether a change to facts with these (tag, predicate) keys can make this rule do anything."""
+        if not self.touch_exact.isdisjoint(changed):
+            return True
+        return bool(self.touch_tags) and any(tag in self.touch_tags for tag, _ in changed)
 
 
 @dataclass(frozen=True)
@@ -121,39 +126,50 @@ class Successor:
     quit: bool
 
 
-@dataclass
 class _Work:
-    """A state under construction: a mutable fact set with an index kept in step."""
+    """A state under construction: a mutable fact set, its index (buckets copied on first write)
+    and the (tag, predicate) keys changed since the last `take_changes`."""
 
-    facts: set
-    values: dict
-    index: dict = field(default_factory=dict)
-    changed: bool = False
+    __slots__ = ("facts", "values", "index", "owned", "changes")
+
+    def __init__(self, facts: set, values: dict, index: dict) -> None:
+        self.facts = facts
+        self.values = values
+        self.index = index
+        self.owned: set = set()
+        self.changes: set = set()
 
     @classmethod
     def from_state(cls, state: State, keep_tagged: bool) -> "_Work":
-        facts = set(state.facts) if keep_tagged else {a for a in state.facts if a[0] == NO_TAG}
-        values = {a: v for a, v in state.values.items() if a in facts}
-        work = cls(facts, values)
-        work.index = {k: set(v) for k, v in _build_index(facts).items()}
-        return work
+        parent = state.index()
+        if keep_tagged:
+            return cls(set(state.facts), dict(state.values), dict(parent))
+        facts = {a for a in state.facts if a[0] == NO_TAG}
+        values = {a: v for a, v in state.values.items() if a[0] == NO_TAG}
+        return cls(facts, values, {k: v for k, v in parent.items() if k[0] == NO_TAG})
+
+    def _bucket(self, key: tuple) -> list:
+        if key not in self.owned:
+            self.index[key] = list(self.index.get(key, ()))
+            self.owned.add(key)
+        return self.index[key]
 
     def add(self, atom: Atom, value: bool | float | str) -> None:
         if atom in self.facts:
             if value is not True and self.values.get(atom, True) != value:
                 self.values[atom] = value
-                self.changed = True
+                self.changes.add((atom[0], atom[1]))
             elif value is True and atom in self.values:
                 del self.values[atom]
-                self.changed = True
+                self.changes.add((atom[0], atom[1]))
             return
         self.facts.add(atom)
         if value is not True:
             self.values[atom] = value
         n = len(atom)
-        self.index.setdefault((atom[0], atom[1], n), set()).add(atom)
-        self.index.setdefault((atom[0], n), set()).add(atom)
-        self.changed = True
+        self._bucket((atom[0], atom[1], n)).append(atom)
+        self._bucket((atom[0], n)).append(atom)
+        self.changes.add((atom[0], atom[1]))
 
     def remove(self, atom: Atom) -> None:
         if atom not in self.facts:
@@ -161,18 +177,24 @@ class _Work:
         self.facts.discard(atom)
         self.values.pop(atom, None)
         n = len(atom)
-        self.index[(atom[0], atom[1], n)].discard(atom)
-        self.index[(atom[0], n)].discard(atom)
-        self.changed = True
+        self._bucket((atom[0], atom[1], n)).remove(atom)
+        self._bucket((atom[0], n)).remove(atom)
+        self.changes.add((atom[0], atom[1]))
+
+    def take_changes(self) -> set:
+        changes, self.changes = self.changes, set()
+        return changes
 
     def freeze(self) -> State:
-        return State(frozenset(self.facts), dict(self.values))
+        state = State(frozenset(self.facts), dict(self.values))
+        state._index = {k: v for k, v in self.index.items() if v}
+        return state
 
 
 class Logic:
     """A domain compiled against a set of constants (the scene's frames and tags)."""
 
-    def __init__(self, domain: Domain, extra_symbols: Sequence[str] = ()) -> None:
+    def __init__(self, domain: Domain, extra_symbols: Sequence[str] = (), cache_successors: bool = True) -> None:
         self.domain = domain
         self.names: list[str] = [""]
         self.ids: dict[str, int] = {"": NO_TAG}
@@ -187,7 +209,9 @@ class Logic:
         self.world_rules = tuple(self._compile(r) for r in domain.rules)
         self.reads_tags = any(lit.pattern[0] != NO_TAG for r in (*self.decision_rules, *self.world_rules)
                               for lit in (*r.ground_checks, *r.positives, *(l for g in r.negatives_after for l in g)))
-        self._successor_cache: dict = {}
+        # Successors depend only on the state (and, when no rule reads tagged facts, only on its
+        # untagged facts), so states reached by different decision orders share one entry.
+        self._successor_cache: dict | None = {} if cache_successors else None
 
     # -- symbols -----------------------------------------------------------------------
     def intern(self, name: str) -> int:
@@ -234,7 +258,11 @@ class Logic:
                     seen.append(v)
             else:
                 pattern.append(self.intern(t))
-        return _CLit(tuple(pattern), lit.value, lit.negated, tuple(seen), self.ids["ANY"] in pattern[1:], lit)
+        any_id = self.ids["ANY"]
+        key = (pattern[0], pattern[1], len(pattern)) if pattern[1] >= 0 and pattern[1] != any_id \
+            else (pattern[0], len(pattern))
+        touch = (pattern[0], pattern[1] if pattern[1] >= 0 and pattern[1] != any_id else -1)
+        return _CLit(tuple(pattern), lit.value, lit.negated, tuple(seen), any_id in pattern[1:], lit, key, touch)
 
     def _compile(self, rule: Rule) -> _CRule:
         lits = [self._compile_literal(l, rule.variables) for l in rule.pre]
@@ -264,8 +292,10 @@ class Logic:
                 raise LogicError(f"negated literal {neg.source} uses a variable no positive literal binds")
             after[depth].append(neg)
         eff = tuple(self._compile_literal(l, rule.variables) for l in rule.eff)
+        touches = [l.touch for l in (*lits, *eff)]
         return _CRule(rule, self.intern(rule.name or ""), len(rule.variables), ground, tuple(order),
-                      tuple(tuple(a) for a in after), eff)
+                      tuple(tuple(a) for a in after), eff,
+                      frozenset(t for t in touches if t[1] >= 0), frozenset(t[0] for t in touches if t[1] < 0))
 
     # -- matching ----------------------------------------------------------------------
     def _holds_ground(self, lit: _CLit, facts, values, index) -> bool:
@@ -372,30 +402,36 @@ class Logic:
                 if geometry is not None and atom[0] in self.geo_tags:
                     geometry.append((atom, lit.value))
 
-    def _chain(self, work: _Work) -> None:
+    def _chain(self, work: _Work, everything: bool = False) -> None:
+        """Apply world rules until nothing changes. Starting from a fixpoint, only rules that read or
+        write a changed (tag, predicate) can do anything, so each sweep runs just those."""
+        changed = work.take_changes()
         for _ in range(10000):
-            work.changed = False
             for crule in self.world_rules:
-                for binding in self.groundings(crule, work.facts, work.values, work.index):
-                    self._apply(crule, binding, work, None)
-            if not work.changed:
+                if everything or crule.concerns(changed):
+                    for binding in self.groundings(crule, work.facts, work.values, work.index):
+                        self._apply(crule, binding, work, None)
+            everything = False
+            changed = work.take_changes()
+            if not changed:
                 return
         raise LogicError("world rules do not reach a fixpoint (they undo each other's effects)")
 
     # -- the public engine -------------------------------------------------------------
     def initial_state(self, facts: Iterable[tuple[tuple[str, ...], bool | float | str]] = ()) -> State:
         """START_STATE plus `facts` (terms, value), chained to a fixpoint."""
-        work = _Work(set(), {})
+        work = _Work(set(), {}, {})
         for lit in self.domain.start:
             work.add(self.atom(lit.terms, lit.tag), lit.value)
         for terms, value in facts:
             work.add(self.atom(terms), value)
-        self._chain(work)
+        self._chain(work, everything=True)
         return work.freeze()
 
     def with_facts(self, state: State, atoms: Iterable[Atom]) -> State:
         """`state` plus untagged facts (e.g. learned INFEASIBLE facts), chained."""
         work = _Work.from_state(state, keep_tagged=True)
+        work.take_changes()
         for atom in atoms:
             work.add(atom, True)
         self._chain(work)
@@ -413,6 +449,8 @@ class Logic:
 
     def apply(self, state: State, crule: _CRule, binding: tuple[int, ...]) -> Successor:
         work = _Work.from_state(state, keep_tagged=False)
+        # dropping last step's tagged facts can enable rules with negated tagged literals
+        work.changes.update((a[0], a[1]) for a in state.facts if a[0] != NO_TAG)
         work.add((self.decision_tag, crule.name_id, *binding), True)
         geometry: list = []
         self._apply(crule, binding, work, geometry)
@@ -422,6 +460,8 @@ class Logic:
 
     def successors(self, state: State) -> list[Successor]:
         """Every decision applicable in `state` with its next state; cached per state."""
+        if self._successor_cache is None:
+            return [self.apply(state, cr, b) for cr, b in self.decisions(state)]
         key = state if self.reads_tags else state.untagged()
         hit = self._successor_cache.get(key)
         if hit is None:

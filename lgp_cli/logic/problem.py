@@ -21,7 +21,7 @@ class Problem:
         return f"Problem({self.scene.path} with {self.domain.path}: {len(self.start)} start facts)"
 
 
-def make_problem(scene: Scene, domain: Domain) -> Problem:
-    logic = Logic(domain, extra_symbols=scene_symbols(scene))
+def make_problem(scene: Scene, domain: Domain, cache_successors: bool = True) -> Problem:
+    logic = Logic(domain, extra_symbols=scene_symbols(scene), cache_successors=cache_successors)
     start = logic.initial_state((terms, True) for terms in scene_facts(scene))
     return Problem(scene, domain, logic, start)
