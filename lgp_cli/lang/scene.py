@@ -17,7 +17,7 @@ from pathlib import Path
 from ..errors import LangError, SourcePos
 from .graph import Angle, FileToken, Graph, Node
 from .parse import read_graph
-from .transform import Pose, parse_transform, pose_from_numbers
+from .transform import Pose, parse_transform, pose_from_numbers, quat_from_axis_angle
 from .urdf import expand_robot
 
 
@@ -272,6 +272,9 @@ class _SceneBuilder:
                                                                  type_node.pos)
         q_node = attrs.find("q")
         q = self._numbers(q_node) if q_node is not None else ()
+        if q and jtype.dofs == 0:
+            raise LangError(f"a {jtype.name} joint has no q; to freeze a joint at a value v keep its type and "
+                            "give limits=[v v] q=v", q_node.pos)
         if q and len(q) != jtype.dofs:
             raise LangError(f"a {jtype.name} joint has {jtype.dofs} degrees of freedom; q has {len(q)} numbers",
                             q_node.pos)
@@ -446,6 +449,9 @@ class _SceneBuilder:
                             node.pos)
         if self._is_ancestor(dst, src):
             raise LangError(f"joint ({src} {dst}) would close a loop: '{dst}' is above '{src}'", node.pos)
+        if joint.type.dofs == 1 and joint.limits is not None and joint.limits[0] == joint.limits[1]:
+            pre = pre * _motion_1dof(joint, joint.limits[0])  # no room to move: rigid at that value
+            joint = Joint(JointType.rigid, name=joint.name, robot=joint.robot)
         if post.is_identity():
             child.parent, child.Q, child.joint, child.X = src, pre, joint, None
             return
@@ -483,6 +489,18 @@ class _SceneBuilder:
         for frame in self.frames.values():
             if frame.joint is not None and frame.joint.mimic and frame.joint.mimic not in names:
                 raise LangError(f"joint mimics unknown joint '{frame.joint.mimic}'", frame.pos)
+
+
+_UNIT_AXES = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
+
+
+def _motion_1dof(joint: Joint, value: float) -> Pose:
+    """The transform a hinge or prismatic joint applies at `value` [rad or m]."""
+    axis = joint.axis or _UNIT_AXES[joint.type.name[-1]]
+    if joint.type.name.startswith("hinge"):
+        return Pose(quat=quat_from_axis_angle(value, axis))
+    n = sum(a * a for a in axis) ** 0.5
+    return Pose((axis[0] * value / n, axis[1] * value / n, axis[2] * value / n))
 
 
 def build_scene(graph: Graph, path: str = "<scene>") -> Scene:
