@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import sys
 import time
+
 import click
 
 from . import __version__
@@ -77,7 +78,8 @@ def check(scene: str, domain: str) -> None:
     click.echo(f"decisions at the start ({len(successors)}):")
     for succ in successors:
         geometry = " ".join(str(g) for g in succ.geometry)
-        click.echo(f"  {succ.decision}" + (f"   -> {geometry}" if geometry else "") + ("   [goal]" if succ.quit else ""))
+        goal = "   [goal]" if succ.quit else ""
+        click.echo(f"  {succ.decision}" + (f"   -> {geometry}" if geometry else "") + goal)
 
 
 @main.command()

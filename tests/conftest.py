@@ -20,7 +20,8 @@ shape baxterL (world) { type=marker size=[.05] logical={ gripper } }
 body table1 { type=ssBox X=<T t(.8 0 .7)> size=[2. 3. .04 .02] contact logical={ table } }
 body nostick { }
 shape stick (nostick) { type=ssBox size=[.8 .025 .04 .01] contact logical={ object } }
-shape stickTip (nostick) { rel=<T t(.4 .1 0) d(90 0 0 1)> type=ssBox size=[.2 .026 .04 .01] contact logical={ object, pusher } }
+shape stickTip (nostick) { rel=<T t(.4 .1 0) d(90 0 0 1)> type=ssBox size=[.2 .026 .04 .01] contact
+                           logical={ object, pusher } }
 joint (table1 nostick) { from=<T t(0 0 .02) t(-.2 -.7 .02)> type=JT_rigid }
 body redBall { type=ssBox size=[.06 .06 .06 .03] contact logical={ object } }
 joint (table1 redBall) { from=<T t(0 0 .02) t(0 .7 .03)> type=JT_rigid }

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-
 from conftest import DOMAINS, TOY_SCENE
+
 from lgp_cli.cli import main
 
 MINIMAL_DOMAIN = """
@@ -26,7 +26,8 @@ SCENE_CASES = [
     ("unknown parent with a hint", "body table { }\nshape s (tabel) { type=box size=[1 1 1] }\n",
      "did you mean 'table'", 2, 10),
     ("missing include", "Include='nothere.g'\n", "no such file", 1, 1),
-    ("wrong arity of color", "body a { type=box size=[1 1 1] color=[1 0] }\n", "'color' takes 3 or 4 numbers", 1, 32),
+    ("wrong arity of color", "body a { type=box size=[1 1 1] color=[1 0] }\n", "'color' takes 3 or 4 numbers",
+     1, 32),
     ("unknown shape type", "body a { type=ST_bx size=[1 2 3] }\n", "unknown shape type 'ST_bx'; known: ST_box", 1, 10),
     ("unknown joint type", "body a { }\nbody b { }\njoint (a b) { type=JT_hinge }\n",
      "unknown joint type 'JT_hinge'", 3, 15),
@@ -40,7 +41,8 @@ SCENE_CASES = [
     ("frame defined twice", "body a { }\nbody a { }\n", "frame 'a' is defined twice", 2, 1),
     ("unknown statement", "bdy a { }\n", "unknown scene statement 'bdy a'", 1, 1),
     ("stray character", "body a { type=box size=[1 1 1] } }\n", "unexpected '}'", 1, 34),
-    ("unknown robot package", "robot r { urdf='package://nothere/robot.urdf' }\n", "cannot find package://nothere", 1, 1),
+    ("unknown robot package", "robot r { urdf='package://nothere/robot.urdf' }\n", "cannot find package://nothere",
+     1, 1),
 ]
 
 DOMAIN_CASES = [

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-
 from conftest import DOMAINS, FIXTURES, SCENES
+
 from lgp_cli.cli import main
 
 PUSH_PLAN = "(grasp baxterR stick) (push stickTip redBall table1) (grasp baxterL redBall)"

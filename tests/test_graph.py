@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from conftest import shipped_g_files
+
 from lgp_cli.lang.graph import Angle, FileToken, Graph, format_graph, graphs_equal
 from lgp_cli.lang.parse import Expansion, parse_graph, read_graph
 from lgp_cli.lang.urdf import expand_robot

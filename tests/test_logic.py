@@ -7,8 +7,8 @@ import random
 from pathlib import Path
 
 import pytest
-
 from conftest import DOMAINS, FIXTURES
+
 from lgp_cli.lang.domain import build_domain, load_domain
 from lgp_cli.lang.parse import parse_graph
 from lgp_cli.lang.scene import load_scene
@@ -40,7 +40,7 @@ def decisions(logic: Logic, state: State) -> list[str]:
 
 
 def test_negated_preconditions_and_all_different_grounding():
-    logic = logic_of("DecisionRule pick { G, X { } }".replace(" { }", ",\n { (gripper G) (object X) (busy G)! }\n { (busy G) }"))
+    logic = logic_of("DecisionRule pick { G, X, { (gripper G) (object X) (busy G)! } { (busy G) } }")
     state = start(logic, "gripper g1", "gripper g2", "object a", "object g1", "busy g2")
     # g2 is busy; (pick g1 g1) would bind one constant to two variables
     assert decisions(logic, state) == ["(pick g1 a)"]

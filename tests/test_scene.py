@@ -7,8 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from conftest import SCENES
+
 from lgp_cli.lang.scene import JointType, ShapeType, load_scene
 from lgp_cli.lang.transform import Pose, parse_transform, quat_from_axis_angle
 

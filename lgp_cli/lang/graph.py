@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field
-from typing import Iterator, Union
+from typing import Union
 
 from ..errors import SourcePos
 
@@ -40,10 +41,10 @@ Value = Union[bool, float, str, FileToken, Angle, tuple, "Graph"]
 @dataclass(eq=False)
 class Node:
     keys: list[str]
-    parents: list["Node"]
+    parents: list[Node]
     value: Value
     pos: SourcePos | None = None
-    graph: "Graph | None" = field(default=None, repr=False)
+    graph: Graph | None = field(default=None, repr=False)
     parent_words: list[str] = field(default_factory=list, repr=False)  # as written, for printing
 
     @property
@@ -95,7 +96,7 @@ class Graph:
         node.graph = None
 
     @property
-    def enclosing(self) -> "Graph | None":
+    def enclosing(self) -> Graph | None:
         return self.owner.graph if self.owner is not None else None
 
     def find(self, *words: str) -> Node | None:

@@ -10,10 +10,10 @@ from __future__ import annotations
 import difflib
 import functools
 import os
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Callable, Mapping
 
 import lark
 

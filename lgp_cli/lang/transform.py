@@ -64,12 +64,12 @@ class Pose:
     pos: Vec3 = (0.0, 0.0, 0.0)
     quat: Quat = (1.0, 0.0, 0.0, 0.0)
 
-    def __mul__(self, other: "Pose") -> "Pose":
+    def __mul__(self, other: Pose) -> Pose:
         p = quat_rotate(self.quat, other.pos)
         pos = (self.pos[0] + p[0], self.pos[1] + p[1], self.pos[2] + p[2])
         return Pose(pos, quat_normalized(quat_mul(self.quat, other.quat)))
 
-    def inverse(self) -> "Pose":
+    def inverse(self) -> Pose:
         w, x, y, z = self.quat
         qi = (w, -x, -y, -z)
         p = quat_rotate(qi, self.pos)

@@ -50,7 +50,6 @@ def _num(values) -> str:
 def _origin(matrix) -> Pose:
     """A 4x4 homogeneous matrix as a Pose."""
     import numpy as np
-
     from scipy.spatial.transform import Rotation
 
     m = np.asarray(matrix, dtype=float)
@@ -141,7 +140,8 @@ def expand_robot(node: Node) -> Expansion:
             parts.append(f"ctrl_limits={_num([joint.limit.velocity, joint.limit.effort or 0.0])}")
         if joint.mimic is not None:
             parts.append(f"mimic={prefix}{joint.mimic.joint}")
-        lines.append(f"joint {prefix}{joint.name} ({prefix}{joint.parent} {prefix}{joint.child}) {{ {' '.join(parts)} }}")
+        ends = f"({prefix}{joint.parent} {prefix}{joint.child})"
+        lines.append(f"joint {prefix}{joint.name} {ends} {{ {' '.join(parts)} }}")
     for link in robot.links:
         for kind, items in (("visual", link.visuals), ("collision", link.collisions)):
             for i, item in enumerate(items):

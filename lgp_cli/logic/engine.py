@@ -9,8 +9,8 @@ declaration order, which fixes the order of decisions independent of hashing.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Iterable, Sequence
 
 from ..errors import LogicError
 from ..lang.domain import KEYWORDS, Domain, Literal, Rule
@@ -140,7 +140,7 @@ class _Work:
         self.changes: set = set()
 
     @classmethod
-    def from_state(cls, state: State, keep_tagged: bool) -> "_Work":
+    def from_state(cls, state: State, keep_tagged: bool) -> _Work:
         parent = state.index()
         if keep_tagged:
             return cls(set(state.facts), dict(state.values), dict(parent))
