@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml | $(BIN)/python
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/lgp skeletons scenes/tool_use/problem-01.g domains/tool_use.g --depth 3 --limit 25
+	$(BIN)/lgp skeletons scenes/tool_use/problem-01.g domains/tool_use.g --depth 3 --limit 40
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
