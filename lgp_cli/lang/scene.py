@@ -184,9 +184,6 @@ class _SceneBuilder:
         self.scene = Scene(path, self.frames, warnings=list(graph.warnings))
 
     # -- attribute access with checks ----------------------------------------------------
-    def _attr(self, attrs: Graph, key: str) -> Node | None:
-        return attrs.find(key)
-
     def _numbers(self, node: Node, lengths: tuple[int, ...] | None = None) -> tuple[float, ...]:
         value = node.value
         if isinstance(value, float) and not isinstance(value, bool):
