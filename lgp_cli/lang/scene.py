@@ -21,6 +21,9 @@ from .transform import Pose, parse_transform, pose_from_numbers, quat_from_axis_
 from .urdf import expand_robot
 
 
+DEFAULT_MASS = 1.0  # [kg] of a frame without `mass=`: RAI's unit masses
+
+
 class ShapeType(Enum):
     box = 0
     sphere = 1
