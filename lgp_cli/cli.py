@@ -116,5 +116,67 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
                f"({stats.expanded} nodes expanded, {stats.generated} generated)", err=False)
 
 
+@main.command()
+@click.argument("scene", type=_existing)
+@click.option("--output", "-o", type=click.Path(dir_okay=False), default=None,
+              help="HTML file to write [default: SCENE's name with .html, in the current directory].")
+@click.option("--q", "joints", multiple=True, metavar="NAME=VALUE",
+              help="Set a joint (repeatable). VALUE is a number [rad or m], or comma-separated numbers for a "
+                   "multi-DoF joint; other joints stay at the scene's q.")
+def show(scene: str, output: str | None, joints: tuple[str, ...]) -> None:
+    """Write SCENE as a self-contained 3D page (meshcat HTML, opens offline from file://)."""
+    from pathlib import Path
+
+    from .output.scene_html import write_scene_html
+
+    values: dict[str, list[float]] = {}
+    for item in joints:
+        name, sep, text = item.partition("=")
+        try:
+            values[name.strip()] = [float(v) for v in text.split(",")] if sep and name.strip() else []
+        except ValueError:
+            values[name.strip()] = []
+        if not values[name.strip()]:
+            raise click.BadParameter(f"'{item}': expected NAME=VALUE, e.g. --q right_s0=0.3", param_hint="--q")
+    target = Path(output) if output else Path(Path(scene).stem + ".html")
+    try:
+        loaded = load_scene(scene)
+        size, _ = write_scene_html(loaded, target, values)
+    except LgpError as exc:
+        _fail(exc)
+    except OSError as exc:
+        _fail(LgpError(f"cannot write {target}: {exc.strerror or exc}"))
+    for warning in loaded.warnings:
+        click.echo(f"warning: {warning}", err=True)
+    click.echo(f"wrote {target} ({size / 1e6:.1f} MB, {len(loaded.frames)} frames)")
+
+
+@main.command()
+@click.argument("plan", type=click.Path(dir_okay=False))
+@click.option("--tolerance", type=click.FloatRange(min=0, min_open=True), default=1e-3, show_default=True,
+              help="Largest violation accepted, in each check's unit (m, rad, m/s, kg·m/s).")
+@click.option("--substeps", type=click.IntRange(1), default=1, show_default=True,
+              help="Collision points interpolated inside each interval between slices (1 = the midpoint).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document instead of text.")
+def verify(plan: str, tolerance: float, substeps: int, as_json: bool) -> None:
+    """Check PLAN (a plan.json) from its trajectory and scene alone: joint limits, modes, physics, contacts,
+    collisions. Prints the largest violation of each kind; exit 0 valid, 1 invalid, 2 unreadable input."""
+    from .verify import verify_file
+    from .verify.plan_file import NoTrajectory
+
+    try:
+        report = verify_file(plan, tolerance=tolerance, substeps=substeps)
+    except NoTrajectory as exc:
+        click.echo(json.dumps({"plan": plan, "valid": False, "error": str(exc)}, indent=2) if as_json
+                   else f"INVALID: {exc}")
+        sys.exit(1)
+    except LgpError as exc:
+        _fail(exc)
+    for warning in report.warnings:
+        click.echo(f"warning: {warning}", err=True)
+    click.echo(json.dumps(report.to_json(), indent=2) if as_json else report.to_text())
+    sys.exit(0 if report.valid else 1)
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -1,112 +1,182 @@
 """Batched forward kinematics with analytic Jacobians over S time slices at once.
 
-Conventions (all world coordinates, metres, radians):
+Conventions (world coordinates, metres, radians):
 
-* positions `pos` (S, F, 3) and rotations `rot` (S, F, 3, 3) of every frame;
-* position Jacobians `d pos / d q` (S, K, 3, n);
-* orientation Jacobians are *angular-velocity* (rotation-vector rate) Jacobians: `ω = J_ang q̇` with
-  ω in world coordinates, (S, K, 3, n). For a quaternion view use `quaternion_jacobian` (q̇ = ½ ω ⊗ q);
-* quaternion DoFs (quatBall, XBall, free joints) are raw values normalized inside the motion, so their
-  columns are the derivative of the *normalized* rotation; keep |q| near 1 with a norm term.
+* `pos` (S, F, 3) and `rot` (S, F, 3, 3): pose of every frame in every slice;
+* position Jacobians `d pos / d q`: (S, K, 3, n);
+* orientation Jacobians are *angular-velocity* Jacobians (the rate of a world rotation vector):
+  `ω = J_ang q̇`, ω in world coordinates, (S, K, 3, n); `quaternion_jacobian` gives the quaternion view
+  (q̇ = ½ (0, ω) ⊗ q) when a feature needs it;
+* quaternion DoFs (quatBall, XBall, free) are raw values normalized inside the joint, so their columns
+  are the derivative of the *normalized* rotation and |q| itself is in the null space: keep it near 1
+  with a norm term in the optimizer.
 
-The Python loop runs over tree depth levels (about ten for Baxter), never over slices or frames.
-Jacobians are stored per link (every frame rides on a link at a constant offset); a frame's or a
-point's Jacobian is derived on demand from its link's, which keeps the full computation small.
+How: one vectorized evaluation per joint type, then a Python loop over tree depth levels (about ten for
+Baxter; never over slices or frames). Every DoF m yields a world twist (lin_m, ω_m): a point x carried
+by a descendant of that joint moves with lin_m + ω_m × x, so those twists *are* the Jacobian; dense
+(S, K, 3, n) Jacobians of frames or points are assembled from them on demand, and `link_jacobian`
+lists every structurally nonzero column of every link. Frame poses are computed on first use.
+Internally arrays are link-major ((K, S, 3, 4)): gathering links then copies contiguous blocks, and
+frame poses become one batched matrix product per frame with S·3 rows.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import cached_property
 
 import numpy as np
 
 from .joints import motion
 from .model import KinModel
-from .so3 import cross, matrix_to_quat
+from .so3 import matrix_to_quat
 
 FrameRef = str | int | Sequence[str | int]
 
 
-class Kinematics:
-    """Poses of every frame and link Jacobians for S slices of one model (see module docstring)."""
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b over the last axis (length 3), broadcasting."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
 
-    def __init__(self, model: KinModel, q: np.ndarray, pos: np.ndarray, rot: np.ndarray, link_pos: np.ndarray,
-                 link_rot: np.ndarray, link_jac: np.ndarray) -> None:
+
+class Kinematics:
+    """Poses and Jacobians of one model at S configurations; created by `forward()`."""
+
+    def __init__(self, model: KinModel, q: np.ndarray, links: np.ndarray, omega: np.ndarray,
+                 lin: np.ndarray) -> None:
         self.model = model
         self.q = q  # (S, n)
-        self.pos = pos  # (S, F, 3)
-        self.rot = rot  # (S, F, 3, 3)
-        self.link_pos = link_pos  # (S, NL+1, 3), last = world
-        self.link_rot = link_rot  # (S, NL+1, 3, 3)
-        self.link_jac = link_jac  # (S, NL+1, n, 6): per variable, (linear velocity of link origin, ω)
+        self.links = links  # (NL+1, S, 4, 4): pose of every link, last = world (identity)
+        self.omega = omega  # (M, S, 3): world angular velocity per unit rate of each DoF motion
+        self.lin = lin  # (M, S, 3): linear part of each DoF twist, taken at the world origin
 
     @property
     def slices(self) -> int:
         return self.q.shape[0]
 
-    def _index(self, frames: FrameRef) -> tuple[np.ndarray, bool]:
-        single = isinstance(frames, str | int | np.integer)
-        return self.model.frame_index(frames), single
+    # -- poses -------------------------------------------------------------------------
+    def _poses(self, idx: np.ndarray) -> np.ndarray:
+        """(K, S, 3, 4): [R | p] of frames idx."""
+        K, S = len(idx), self.slices
+        G = self.links[self.model.link_of[idx], :, :3, :].reshape(K, S * 3, 4)
+        return (G @ self.model.offsets[idx]).reshape(K, S, 3, 4)
 
-    @staticmethod
-    def _shape(J: np.ndarray, single: bool) -> np.ndarray:
-        J = np.swapaxes(J, -1, -2)  # (S, K, n, 3) -> (S, K, 3, n)
-        return J[:, 0] if single else J
+    @cached_property
+    def _all_poses(self) -> np.ndarray:
+        return self._poses(np.arange(len(self.model.frames)))
+
+    @property
+    def pos(self) -> np.ndarray:
+        """(S, F, 3) world positions of every frame [m]."""
+        return self._all_poses[..., 3].swapaxes(0, 1)
+
+    @property
+    def rot(self) -> np.ndarray:
+        """(S, F, 3, 3) world rotations of every frame."""
+        return self._all_poses[..., :3].swapaxes(0, 1)
+
+    @cached_property
+    def link_jacobian(self) -> np.ndarray:
+        """(P, S, 6): every structurally nonzero column of every link-origin Jacobian, (d origin, ω) per
+        pair (model.pair_link, model.pair_var)."""
+        pm = self.model.pair_motion
+        om = self.omega[pm]
+        out = np.empty(om.shape[:2] + (6,))
+        out[..., 3:] = om
+        out[..., :3] = self.lin[pm] + _cross(om, self.links[self.model.pair_link, :, :3, 3])
+        return out
+
+    def _index(self, frames: FrameRef) -> tuple[np.ndarray, bool]:
+        return self.model.frame_index(frames), isinstance(frames, str | int | np.integer)
 
     def position(self, frames: FrameRef) -> np.ndarray:
-        """(S, 3) for one frame, (S, K, 3) for several."""
+        """(S, 3) for one frame, (S, K, 3) for several [m]."""
         idx, single = self._index(frames)
-        return self.pos[:, idx[0]] if single else self.pos[:, idx]
+        out = self._poses(idx)[..., 3]
+        return out[0] if single else out.swapaxes(0, 1)
 
     def rotation(self, frames: FrameRef) -> np.ndarray:
         """(S, 3, 3) for one frame, (S, K, 3, 3) for several."""
         idx, single = self._index(frames)
-        return self.rot[:, idx[0]] if single else self.rot[:, idx]
+        out = self._poses(idx)[..., :3]
+        return out[0] if single else out.swapaxes(0, 1)
 
     def quaternion(self, frames: FrameRef) -> np.ndarray:
-        """World orientation as unit quaternions (w, x, y, z), w >= 0: (S, 4) or (S, K, 4)."""
+        """World orientations as unit quaternions (w, x, y, z), w >= 0: (S, 4) or (S, K, 4)."""
         return matrix_to_quat(self.rotation(frames))
 
-    def point_jacobian(self, frames: FrameRef, points: np.ndarray) -> np.ndarray:
-        """d p / d q of world points p (S, K, 3) fixed on the frames' links: (S, K, 3, n); (S, 3, n) for one."""
-        idx, single = self._index(frames)
-        pts = np.asarray(points, dtype=float)
-        pts = pts[:, None] if single else pts
+    # -- Jacobians ---------------------------------------------------------------------
+    def _columns(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For frames idx (K,): per nonzero column, (which frame k, which motion m, which variable)."""
         L = self.model.link_of[idx]
-        JL = self.link_jac[:, L]  # (S, K, n, 6)
-        r = pts - self.link_pos[:, L]  # (S, K, 3)
-        return self._shape(JL[..., :3] + cross(JL[..., 3:], r[:, :, None, :]), single)
+        counts = self.model.pair_count[L]
+        k = np.repeat(np.arange(len(idx)), counts)
+        starts = np.repeat(self.model.pair_start[L] - np.cumsum(counts) + counts, counts)
+        pair = starts + np.arange(counts.sum())
+        return k, self.model.pair_motion[pair], self.model.pair_var[pair]
+
+    def _scatter(self, K: int, k: np.ndarray, var: np.ndarray, cols: np.ndarray, single: bool) -> np.ndarray:
+        """Dense (S, K, 3, n) from columns cols (C, S, 3) at (k, var)."""
+        out = np.zeros((self.slices, K, 3, self.model.n_vars))
+        if self.model.pairs_unique:
+            out[:, k, :, var] = cols  # advanced indices first: (C, S, 3)
+        else:  # a mimic joint and its target on one chain: contributions add up
+            np.add.at(out, (slice(None), k, slice(None), var), cols)
+        return out[:, 0] if single else out
+
+    def point_jacobian(self, frames: FrameRef, points: np.ndarray) -> np.ndarray:
+        """d x / d q of world points x fixed on the frames' links.
+
+        points: (S, 3) for one frame or (S, K, 3); returns (S, 3, n) or (S, K, 3, n).
+        """
+        idx, single = self._index(frames)
+        x = np.asarray(points, dtype=float)
+        x = x[:, None] if single else x
+        k, m, var = self._columns(idx)
+        cols = self.lin[m] + _cross(self.omega[m], x.swapaxes(0, 1)[k])  # (C, S, 3)
+        return self._scatter(len(idx), k, var, cols, single)
 
     def jacobian_pos(self, frames: FrameRef) -> np.ndarray:
         """Position Jacobians of frame origins: (S, K, 3, n), or (S, 3, n) for one frame."""
         idx, single = self._index(frames)
-        return self.point_jacobian(frames, self.pos[:, idx[0]] if single else self.pos[:, idx])
+        k, m, var = self._columns(idx)
+        cols = self.lin[m] + _cross(self.omega[m], self._poses(idx)[k, :, :, 3])
+        return self._scatter(len(idx), k, var, cols, single)
 
     def jacobian_ang(self, frames: FrameRef) -> np.ndarray:
         """Angular-velocity Jacobians (world ω): (S, K, 3, n), or (S, 3, n) for one frame."""
         idx, single = self._index(frames)
-        return self._shape(self.link_jac[:, self.model.link_of[idx], :, 3:], single)
+        k, m, var = self._columns(idx)
+        return self._scatter(len(idx), k, var, self.omega[m], single)
 
     def quaternion_jacobian(self, frames: FrameRef) -> np.ndarray:
-        """d quaternion / d q for `quaternion(frames)`: q̇ = ½ (0, ω) ⊗ q; (S, K, 4, n) or (S, 4, n)."""
-        quat = self.quaternion(frames)
+        """d quaternion / d q for `quaternion(frames)` (q̇ = ½ (0, ω) ⊗ q): (S, K, 4, n) or (S, 4, n)."""
+        quat = self.quaternion(frames)[..., None]  # (..., 4, 1)
         Jw = self.jacobian_ang(frames)  # (..., 3, n)
-        w, v = quat[..., 0:1, None], quat[..., 1:, None]  # (..., 1, 1), (..., 3, 1)
+        w, v = quat[..., 0:1, :], quat[..., 1:, :]
         dw = -0.5 * np.sum(v * Jw, axis=-2, keepdims=True)
-        dv = 0.5 * (w * Jw + cross(np.swapaxes(Jw, -1, -2), np.swapaxes(v, -1, -2)).swapaxes(-1, -2))
-        return np.concatenate((dw, dv), axis=-2)
+        wx, wy, wz = Jw[..., 0, :], Jw[..., 1, :], Jw[..., 2, :]
+        vx, vy, vz = v[..., 0, :], v[..., 1, :], v[..., 2, :]
+        wxv = np.stack((wy * vz - wz * vy, wz * vx - wx * vz, wx * vy - wy * vx), axis=-2)
+        return np.concatenate((dw, 0.5 * (w * Jw + wxv)), axis=-2)
 
     def relative_position(self, a: str | int, b: str | int) -> tuple[np.ndarray, np.ndarray]:
         """Position of b in a's coordinates, R_a^T (p_b - p_a): value (S, 3) and Jacobian (S, 3, n)."""
-        pa, pb, Ra = self.position(a), self.position(b), self.rotation(a)
-        d = pb - pa
-        Jd = self.jacobian_pos(b) - self.jacobian_pos(a)
-        Jd = Jd + cross(np.swapaxes(self.jacobian_ang(a), -1, -2), d[:, None, :]).swapaxes(-1, -2) * -1.0
-        RaT = np.swapaxes(Ra, -1, -2)
-        return np.einsum("sij,sj->si", RaT, d), RaT @ Jd
+        d = self.position(b) - self.position(a)  # (S, 3)
+        Jw = self.jacobian_ang(a)  # (S, 3, n)
+        # d/dt R_a^T d = R_a^T (v_b - v_a + d × ω_a)
+        d_x_w = np.stack((d[:, 1, None] * Jw[:, 2] - d[:, 2, None] * Jw[:, 1],
+                          d[:, 2, None] * Jw[:, 0] - d[:, 0, None] * Jw[:, 2],
+                          d[:, 0, None] * Jw[:, 1] - d[:, 1, None] * Jw[:, 0]), axis=1)
+        RaT = np.swapaxes(self.rotation(a), -1, -2)
+        return np.einsum("sij,sj->si", RaT, d), RaT @ (self.jacobian_pos(b) - self.jacobian_pos(a) + d_x_w)
 
     def relative_rotation(self, a: str | int, b: str | int) -> tuple[np.ndarray, np.ndarray]:
-        """R_a^T R_b (S, 3, 3) and the Jacobian of the relative angular velocity in a's coordinates (S, 3, n)."""
+        """R_a^T R_b (S, 3, 3) and the Jacobian of b's angular velocity relative to a, in a's coordinates (S, 3, n)."""
         RaT = np.swapaxes(self.rotation(a), -1, -2)
         return RaT @ self.rotation(b), RaT @ (self.jacobian_ang(b) - self.jacobian_ang(a))
 
@@ -115,58 +185,48 @@ class Kinematics:
 
 
 def forward(model: KinModel, q: np.ndarray | None = None) -> Kinematics:
-    """Poses and Jacobians of every frame for configurations q (S, n) or (n,); default the model's q0."""
+    """Poses and Jacobians for configurations q (S, n) or (n,); default the model's home q0."""
     q = model.q0 if q is None else q
     q = np.atleast_2d(np.asarray(q, dtype=float))
     if q.shape[1] != model.n_vars:
         raise ValueError(f"q has {q.shape[1]} columns; the model has {model.n_vars} variables")
-    S, n, NL = q.shape[0], model.n_vars, model.n_links
-    M = len(model.motion_link)
+    S, NL = q.shape[0], model.n_links
+    qT = q.T  # (n, S)
 
-    tJ, RJ = np.zeros((S, NL, 3)), np.empty((S, NL, 3, 3))
-    w_loc, dt_loc = np.empty((S, M, 3)), np.empty((S, M, 3))
+    TM = np.empty((NL, S, 4, 4))  # pose of each link in its parent link: A · J(q)
+    TM[..., 3, :3], TM[..., 3, 3] = 0.0, 1.0
+    w_loc, dt_loc = model.const_w[:, None, :], model.const_dt[:, None, :]  # (M, 1, 3) in link coordinates
+    if not model.all_constant:
+        w_loc, dt_loc = np.repeat(w_loc, S, axis=1), np.repeat(dt_loc, S, axis=1)
     for g in model.groups:
-        values = q[:, g.qidx] * g.mult + g.offset  # (S, J, d)
-        lm = motion(g.type, values, g.axes)
-        tJ[:, g.links], RJ[:, g.links] = lm.t, lm.R
-        scale = g.mult[None, :, :, None]
-        w_loc[:, g.motions] = (lm.w * scale).reshape(S, -1, 3)
-        dt_loc[:, g.motions] = (lm.dt * scale).reshape(S, -1, 3)
-
-    R = np.empty((S, NL + 1, 3, 3))
-    p = np.empty((S, NL + 1, 3))
-    R[:, NL], p[:, NL] = np.eye(3), 0.0
-    R_pre = np.empty((S, NL, 3, 3))
-    for lv in model.levels:
-        par = model.link_parent[lv]
-        if par[0] == NL and (par == NL).all():  # children of the world
-            Rpl = np.broadcast_to(model.A_R[lv], (S, len(lv), 3, 3))
-            ppl = np.broadcast_to(model.A_p[lv], (S, len(lv), 3))
+        values = qT[g.qidx] * g.mult[..., None] + g.offset[..., None]  # (J, d, S)
+        if g.kind == "hinge":
+            angle = values[:, 0, :, None, None]  # (J, S, 1, 1)
+            R = np.sin(angle) * g.AK[:, None]
+            R += (1.0 - np.cos(angle)) * g.AK2[:, None]
+            R += g.A[:, None, :3, :3]
+            TM[g.links, :, :3, :3] = R
+            TM[g.links, :, :3, 3] = g.A[:, None, :3, 3]
+        elif g.kind == "slider":
+            TM[g.links, :, :3, :3] = g.A[:, None, :3, :3]
+            TM[g.links, :, :3, 3] = g.A[:, None, :3, 3] + g.Aa[:, None, :] * values[:, 0, :, None]
         else:
-            Rp = R[:, par]
-            Rpl = Rp @ model.A_R[lv]
-            ppl = p[:, par] + (Rp @ model.A_p[lv][..., None])[..., 0]
-        R_pre[:, lv] = Rpl
-        R[:, lv] = Rpl @ RJ[:, lv]
-        p[:, lv] = ppl + (Rpl @ tJ[:, lv][..., None])[..., 0]
+            lm = motion(g.type, values.swapaxes(1, 2), g.axes)  # (J, S, ...)
+            TJ = np.zeros(lm.R.shape[:2] + (4, 4))
+            TJ[..., :3, :3], TJ[..., :3, 3], TJ[..., 3, 3] = lm.R, lm.t, 1.0
+            TM[g.links] = g.A[:, None] @ TJ
+            J, d = g.qidx.shape
+            w_loc[g.motions] = (lm.w * g.mult[:, :, None, None]).swapaxes(1, 2).reshape(J * d, S, 3)
+            dt_loc[g.motions] = (lm.dt * g.mult[:, :, None, None]).swapaxes(1, 2).reshape(J * d, S, 3)
 
-    # world twists of every joint DoF: a point x on a descendant moves with v = lin + ω × x
-    ml = model.motion_link
-    Rm = R_pre[:, ml]
-    omega = (Rm @ w_loc[..., None])[..., 0]  # (S, M, 3)
-    lin = (Rm @ dt_loc[..., None])[..., 0] - cross(omega, p[:, ml])
-    pm, pl = model.pair_motion, model.pair_link
-    om = omega[:, pm]
-    cols = np.concatenate((lin[:, pm] + cross(om, p[:, pl]), om), axis=-1)  # (S, P, 6)
-    jac = np.zeros((S, (NL + 1) * n, 6))
-    if model.pairs_unique:
-        jac[:, model.pair_flat] = cols
-    else:  # a mimic joint and its target on one chain: contributions add up
-        np.add.at(jac, (slice(None), model.pair_flat), cols)
-    jac = jac.reshape(S, NL + 1, n, 6)
+    T = np.empty((NL + 1, S, 4, 4))
+    T[NL] = np.eye(4)
+    for lv, par in zip(model.levels, model.level_parents, strict=True):
+        T[lv] = TM[lv] if (par == NL).all() else T[par] @ TM[lv]
 
-    lo = model.link_of
-    Rl = R[:, lo]
-    pos = p[:, lo] + (Rl @ model.off_p[..., None])[..., 0]
-    rot = Rl @ model.off_R
-    return Kinematics(model, q, pos, rot, p, R, jac)
+    Tm = T[model.motion_link]  # (M, S, 4, 4)
+    omega = Tm[..., :3, 0] * w_loc[..., 0, None] + Tm[..., :3, 1] * w_loc[..., 1, None] \
+        + Tm[..., :3, 2] * w_loc[..., 2, None]  # R w, column by column (faster than tiny matmuls)
+    lin = Tm[..., :3, 0] * dt_loc[..., 0, None] + Tm[..., :3, 1] * dt_loc[..., 1, None] \
+        + Tm[..., :3, 2] * dt_loc[..., 2, None] - _cross(omega, Tm[..., :3, 3])
+    return Kinematics(model, q, T, omega, lin)

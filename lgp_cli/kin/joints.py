@@ -1,11 +1,15 @@
 """Joint motions J(q): what each joint type does to its frame, and how that moves with each DoF.
 
 A frame's world pose is `X = X_parent * Q * J(q)` (the joint sits on the frame itself, URDF style).
-For a stack of joints of one type, `motion(q, axis)` returns the local transform J(q) and, per DoF,
-the velocity of the frame origin (`dt`) and the angular velocity (`w`), both in the *pre-joint* frame
-(the frame `X_parent * Q`). Units: metres and radians. Quaternion DoFs are raw (w, x, y, z) values,
-normalized inside J; their `w` columns are the exact derivative of the normalized rotation (see
-`so3.quat_rate_matrix`), so the radial direction is in the Jacobian's null space.
+For a stack of J joints of one type over S slices, `motion(q, axis)` returns the local transform J(q)
+and, per DoF, the velocity of the frame origin (`dt`) and the angular velocity (`w`), both in the
+frame's own (post-joint) coordinates, so forward kinematics maps them to the world with the frame's
+rotation. Units: metres and radians. Quaternion DoFs are raw (w, x, y, z) values normalized inside J;
+their `w` columns are the exact derivative of the normalized rotation (body rate
+ω = (2/|q|) vec(q̂* ⊗ dq)), so the radial direction is in the Jacobian's null space.
+
+Hinges and sliders are evaluated by forward kinematics directly (see `model.JointGroup`); this module
+serves every other type and is the reference the tests check them all against.
 """
 
 from __future__ import annotations
@@ -16,17 +20,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..lang.scene import JointType
-from .so3 import axis_angle_matrix, cross, quat_rate_matrix, quat_to_matrix
+from .so3 import axis_angle_matrix, quat_to_matrix
 
 
 @dataclass(frozen=True)
 class LocalMotion:
-    """J(q) for J joints over S slices: t (S, J, 3), R (S, J, 3, 3), dt and w (S, J, d, 3)."""
+    """J(q) for J joints over S slices: t (J, S, 3), R (J, S, 3, 3), dt and w (J, S, d, 3) per DoF."""
 
     t: np.ndarray
     R: np.ndarray
     dt: np.ndarray
     w: np.ndarray
+
+    def __repr__(self) -> str:
+        J, S, d, _ = self.dt.shape
+        return f"LocalMotion({J} joints x {S} slices, {d} DoFs)"
 
 
 _EX, _EY, _EZ = np.eye(3)
@@ -61,107 +69,112 @@ def default_q(jtype: JointType) -> tuple[float, ...]:
     return tuple(q)
 
 
-def _zeros(S: int, J: int, d: int) -> tuple[np.ndarray, np.ndarray]:
-    return np.zeros((S, J, d, 3)), np.zeros((S, J, d, 3))
+def _columns(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    J, S, d = q.shape
+    return np.zeros((J, S, d, 3)), np.zeros((J, S, d, 3))
 
 
-def _identity(S: int, J: int) -> np.ndarray:
-    return np.broadcast_to(np.eye(3), (S, J, 3, 3))
+def _identity(q: np.ndarray) -> np.ndarray:
+    return np.broadcast_to(np.eye(3), q.shape[:2] + (3, 3))
+
+
+def _rot_z(phi: np.ndarray) -> np.ndarray:
+    return axis_angle_matrix(np.broadcast_to(_EZ, phi.shape + (3,)), phi)
 
 
 def _hinge(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
-    S, J, _ = q.shape
-    R = axis_angle_matrix(axis, q[..., 0])
-    w = np.broadcast_to(axis[None, :, None, :], (S, J, 1, 3))
-    return LocalMotion(np.zeros((S, J, 3)), R, np.zeros((S, J, 1, 3)), w)
+    dt, w = _columns(q)
+    w[..., 0, :] = axis[:, None, :]
+    return LocalMotion(np.zeros(q.shape[:2] + (3,)), axis_angle_matrix(axis[:, None, :], q[..., 0]), dt, w)
 
 
 def _slider(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
-    S, J, _ = q.shape
-    dt = np.broadcast_to(axis[None, :, None, :], (S, J, 1, 3))
-    return LocalMotion(axis * q, _identity(S, J), dt, np.zeros((S, J, 1, 3)))
+    dt, w = _columns(q)
+    dt[..., 0, :] = axis[:, None, :]
+    return LocalMotion(axis[:, None, :] * q, _identity(q), dt, w)
 
 
 def _trans_xy(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
-    S, J, _ = q.shape
-    t = np.zeros((S, J, 3))
+    t = np.zeros(q.shape[:2] + (3,))
     t[..., :2] = q
-    dt, w = _zeros(S, J, 2)
+    dt, w = _columns(q)
     dt[..., 0, 0] = dt[..., 1, 1] = 1.0
-    return LocalMotion(t, _identity(S, J), dt, w)
+    return LocalMotion(t, _identity(q), dt, w)
 
 
 def _trans3(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
-    S, J, _ = q.shape
-    dt = np.broadcast_to(np.eye(3), (S, J, 3, 3))
-    return LocalMotion(q.copy(), _identity(S, J), dt, np.zeros((S, J, 3, 3)))
+    dt, w = _columns(q)
+    dt[...] = np.eye(3)
+    return LocalMotion(q.copy(), _identity(q), dt, w)
 
 
 def _trans_xy_phi(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
     """Translate (x, y), then rotate phi about z."""
-    S, J, _ = q.shape
-    t = np.zeros((S, J, 3))
+    t = np.zeros(q.shape[:2] + (3,))
     t[..., :2] = q[..., :2]
-    dt, w = _zeros(S, J, 3)
-    dt[..., 0, 0] = dt[..., 1, 1] = 1.0
+    R = _rot_z(q[..., 2])
+    dt, w = _columns(q)
+    dt[..., 0, :], dt[..., 1, :] = R[..., 0, :], R[..., 1, :]  # R^T e_x, R^T e_y
     w[..., 2, 2] = 1.0
-    return LocalMotion(t, axis_angle_matrix(np.broadcast_to(_EZ, (S, J, 3)), q[..., 2]), dt, w)
+    return LocalMotion(t, R, dt, w)
 
 
 def _phi_trans_xy(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
     """Rotate phi about z, then translate (x, y) in the rotated frame; q = (phi, x, y)."""
-    S, J, _ = q.shape
-    R = axis_angle_matrix(np.broadcast_to(_EZ, (S, J, 3)), q[..., 0])
+    R = _rot_z(q[..., 0])
     t = R[..., :, 0] * q[..., 1:2] + R[..., :, 1] * q[..., 2:3]
-    dt, w = _zeros(S, J, 3)
-    dt[..., 0, :] = cross(np.broadcast_to(_EZ, t.shape), t)
-    dt[..., 1, :] = R[..., :, 0]
-    dt[..., 2, :] = R[..., :, 1]
+    dt, w = _columns(q)
+    dt[..., 0, 0], dt[..., 0, 1] = -q[..., 2], q[..., 1]  # e_z × (x, y, 0)
+    dt[..., 1, 0] = dt[..., 2, 1] = 1.0
     w[..., 0, 2] = 1.0
     return LocalMotion(t, R, dt, w)
 
 
 def _universal(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
     """Rotate a about x, then b about the new y."""
-    S, J, _ = q.shape
-    Ra = axis_angle_matrix(np.broadcast_to(_EX, (S, J, 3)), q[..., 0])
-    Rb = axis_angle_matrix(np.broadcast_to(_EY, (S, J, 3)), q[..., 1])
-    dt, w = _zeros(S, J, 2)
-    w[..., 0, 0] = 1.0
-    w[..., 1, :] = Ra[..., :, 1]
-    return LocalMotion(np.zeros((S, J, 3)), Ra @ Rb, dt, w)
+    Ra = axis_angle_matrix(np.broadcast_to(_EX, q.shape[:2] + (3,)), q[..., 0])
+    Rb = axis_angle_matrix(np.broadcast_to(_EY, q.shape[:2] + (3,)), q[..., 1])
+    dt, w = _columns(q)
+    w[..., 0, :] = Rb[..., 0, :]  # Rb^T e_x
+    w[..., 1, 1] = 1.0
+    return LocalMotion(np.zeros(q.shape[:2] + (3,)), Ra @ Rb, dt, w)
 
 
 def _quat_part(q4: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Rotation (S, J, 3, 3) and ω columns (S, J, 4, 3) of raw quaternions (S, J, 4)."""
-    qh = q4 / np.linalg.norm(q4, axis=-1, keepdims=True)
-    return quat_to_matrix(qh), np.swapaxes(quat_rate_matrix(q4), -1, -2)
+    """Rotation (..., 3, 3) and body-rate columns (..., 4, 3) of raw quaternions (..., 4)."""
+    n = np.sqrt(np.einsum("...i,...i->...", q4, q4))[..., None]
+    qh = q4 / n
+    k = 2.0 / n  # (..., 1)
+    w, x, y, z = (qh[..., i] * k[..., 0] for i in range(4))
+    H = np.empty(q4.shape[:-1] + (4, 3))  # row j: ω per unit dq_j; rows 1..3 are (w I - [u]x)^T = w I + [u]x
+    H[..., 0, 0], H[..., 0, 1], H[..., 0, 2] = -x, -y, -z
+    H[..., 1, 0], H[..., 1, 1], H[..., 1, 2] = w, -z, y
+    H[..., 2, 0], H[..., 2, 1], H[..., 2, 2] = z, w, -x
+    H[..., 3, 0], H[..., 3, 1], H[..., 3, 2] = -y, x, w
+    return quat_to_matrix(qh), H
 
 
 def _quat_ball(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
-    S, J, _ = q.shape
-    R, w = _quat_part(q)
-    return LocalMotion(np.zeros((S, J, 3)), R, np.zeros((S, J, 4, 3)), w)
+    R, H = _quat_part(q)
+    return LocalMotion(np.zeros(q.shape[:2] + (3,)), R, np.zeros_like(H), H)
 
 
 def _x_ball(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
-    S, J, _ = q.shape
-    R, wq = _quat_part(q[..., 1:])
-    t = np.zeros((S, J, 3))
+    R, H = _quat_part(q[..., 1:])
+    t = np.zeros(q.shape[:2] + (3,))
     t[..., 0] = q[..., 0]
-    dt, w = _zeros(S, J, 5)
-    dt[..., 0, 0] = 1.0
-    w[..., 1:, :] = wq
+    dt, w = _columns(q)
+    dt[..., 0, :] = R[..., 0, :]
+    w[..., 1:, :] = H
     return LocalMotion(t, R, dt, w)
 
 
 def _free(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
     """Translate (x, y, z), then rotate by the quaternion (qw, qx, qy, qz)."""
-    S, J, _ = q.shape
-    R, wq = _quat_part(q[..., 3:])
-    dt, w = _zeros(S, J, 7)
-    dt[..., 0, 0] = dt[..., 1, 1] = dt[..., 2, 2] = 1.0
-    w[..., 3:, :] = wq
+    R, H = _quat_part(q[..., 3:])
+    dt, w = _columns(q)
+    dt[..., :3, :] = R  # row i = R^T e_i
+    w[..., 3:, :] = H
     return LocalMotion(q[..., :3].copy(), R, dt, w)
 
 
@@ -180,5 +193,5 @@ MOTIONS: dict[JointType, Callable[[np.ndarray, np.ndarray], LocalMotion]] = {
 
 
 def motion(jtype: JointType, q: np.ndarray, axis: np.ndarray) -> LocalMotion:
-    """J(q) of J joints of one type: q (S, J, d) joint values, axis (J, 3) unit axes (1-DoF types)."""
+    """J(q) of J joints of one type: q (J, S, d) joint values, axis (J, 3) unit axes (1-DoF types)."""
     return MOTIONS[jtype](q, axis)

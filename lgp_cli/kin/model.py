@@ -6,7 +6,8 @@ Built once per tree (the scene's, or one per mode after a kinematic switch, see 
   in every mode;
 * frames are grouped into *links*: a link starts at a frame whose joint has DoFs; every other frame
   (no joint, or a 0-DoF `rigid` joint) rides on its nearest ancestor link at a constant offset. Static
-  roots ride on the implicit world link (index `n_links`, identity pose);
+  roots ride on the implicit world link (index `n_links`, identity pose). Links are sorted by joint
+  type, so each type is evaluated in one vectorized call on a contiguous range;
 * the variable vector `q` (length `n_vars`) concatenates one block per joint with DoFs: joints of
   robot links first, then the others, each group in frame order. Mimic joints (URDF `<mimic>`) have
   no block; they read `multiplier * q[target] + offset`.
@@ -14,7 +15,7 @@ Built once per tree (the scene's, or one per mode after a kinematic switch, see 
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -22,8 +23,8 @@ import numpy as np
 from ..lang.scene import JointType, Scene
 from ..lang.transform import Pose
 from .errors import KinError
-from .joints import DEFAULT_AXIS, DOF_LABELS, default_q
-from .so3 import pose_arrays
+from .joints import DEFAULT_AXIS, DOF_LABELS, HINGES, SLIDERS, default_q
+from .so3 import pose_arrays, skew
 
 
 @dataclass(frozen=True)
@@ -77,17 +78,30 @@ class VarBlock:
         return tuple(f"{self.name}.{d}" if d else self.name for d in DOF_LABELS[self.type])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class JointGroup:
-    """Links whose joints share a type, evaluated in one vectorized call."""
+    """Links whose joints share a type, evaluated in one vectorized call.
+
+    `kind` picks the evaluation: 'hinge' and 'slider' use the precomputed products below (the pose in
+    the parent link is A·J(q) = [A_R + sin q·A_R K + (1 - cos q)·A_R K² | A_p] for a hinge about K's axis,
+    [A_R | A_p + q·A_R a] for a slider); 'general' calls `joints.motion`.
+    """
 
     type: JointType
-    links: np.ndarray  # (J,) link indices
+    kind: str
+    links: slice  # the group's links, a contiguous range
     axes: np.ndarray  # (J, 3) unit axes (1-DoF types; zeros otherwise)
     qidx: np.ndarray  # (J, d) variable indices
     mult: np.ndarray  # (J, 1) mimic multipliers (1 for ordinary joints)
     offset: np.ndarray  # (J, 1) mimic offsets
     motions: slice  # this group's entries in the motion arrays, J*d of them in (J, d) order
+    A: np.ndarray  # (J, 4, 4) pre-joint pose of each link in its parent link
+    AK: np.ndarray  # (J, 3, 3) A_R @ skew(axis)   (hinges)
+    AK2: np.ndarray  # (J, 3, 3) A_R @ skew(axis)^2 (hinges)
+    Aa: np.ndarray  # (J, 3) A_R @ axis             (sliders)
+
+    def __repr__(self) -> str:
+        return f"JointGroup({self.type.name} x {self.links.stop - self.links.start}, {self.kind})"
 
 
 def _toposort(names: Sequence[str], parent: np.ndarray) -> list[int]:
@@ -130,7 +144,12 @@ class KinModel:
     # -- compilation -------------------------------------------------------------------
     def _compile_links(self, F: int) -> None:
         moving = [f.joint is not None and f.joint.type.dofs > 0 for f in self.frames]
-        link_frames = [i for i in self.order if moving[i]]
+        topo_links = [i for i in self.order if moving[i]]
+        # links sorted by joint type so that every JointGroup is a contiguous range of links
+        rank: dict[JointType, int] = {}
+        for i in topo_links:
+            rank.setdefault(self.frames[i].joint.type, len(rank))
+        link_frames = sorted(topo_links, key=lambda i: rank[self.frames[i].joint.type])
         NL = len(link_frames)
         world = NL
         link_id = {fi: k for k, fi in enumerate(link_frames)}
@@ -138,6 +157,7 @@ class KinModel:
         off_p, off_R = np.zeros((F, 3)), np.zeros((F, 3, 3))
         A_p, A_R = np.zeros((NL, 3)), np.zeros((NL, 3, 3))
         link_parent = np.empty(NL, dtype=int)
+        depth = np.zeros(NL + 1, dtype=int)
         for i in self.order:
             Qp, QR = pose_arrays(self.frames[i].Q)
             p = self.parent[i]
@@ -147,17 +167,20 @@ class KinModel:
                 k = link_id[i]
                 link_parent[k], A_p[k], A_R[k] = base, pre_p, pre_R
                 link_of[i], off_R[i] = k, np.eye(3)
+                depth[k] = depth[base] + 1
             else:
                 link_of[i], off_p[i], off_R[i] = base, pre_p, pre_R
-        depth = np.zeros(NL + 1, dtype=int)
-        for k in range(NL):  # link_frames is topological, so parents come first
-            depth[k] = depth[link_parent[k]] + 1
         self.n_links = NL
         self.link_frames = np.array(link_frames, dtype=int)
+        self.topo_links = [link_id[i] for i in topo_links]  # link indices, parents first
         self.link_parent, self.link_of = link_parent, link_of
-        self.A_p, self.A_R, self.off_p, self.off_R = A_p, A_R, off_p, off_R
+        self.A = np.zeros((NL, 4, 4))  # pre-joint pose of each link in its parent link, homogeneous
+        self.A[:, :3, :3], self.A[:, :3, 3], self.A[:, 3, 3] = A_R, A_p, 1.0
+        self.offsets = np.zeros((F, 4, 4))  # pose of each frame in its link, homogeneous
+        self.offsets[:, :3, :3], self.offsets[:, :3, 3], self.offsets[:, 3, 3] = off_R, off_p, 1.0
         self.link_depth = depth
         self.levels = [np.nonzero(depth[:NL] == d)[0] for d in range(1, int(depth.max(initial=0)) + 1)]
+        self.level_parents = [link_parent[lv] for lv in self.levels]
 
     def _compile_vars(self) -> None:
         def is_robot(i: int) -> bool:
@@ -196,17 +219,18 @@ class KinModel:
         self._block_by_frame = {b.frame: b for b in blocks}
 
     def _compile_groups(self) -> None:
-        by_type: dict[JointType, list[int]] = {}
-        for k, fi in enumerate(self.link_frames):
-            by_type.setdefault(self.frames[fi].joint.type, []).append(k)
         groups: list[JointGroup] = []
-        m = 0
         motion_link: list[int] = []
         motion_var: list[int] = []
-        for jtype, links in by_type.items():
-            d = jtype.dofs
+        k0 = 0
+        while k0 < self.n_links:
+            jtype = self.frames[self.link_frames[k0]].joint.type
+            k1 = k0
+            while k1 < self.n_links and self.frames[self.link_frames[k1]].joint.type == jtype:
+                k1 += 1
+            d, m = jtype.dofs, len(motion_link)
             axes, qidx, mult, offset = [], [], [], []
-            for k in links:
+            for k in range(k0, k1):
                 frame = self.frames[self.link_frames[k]]
                 joint = frame.joint
                 axis = np.asarray(joint.axis if joint.axis is not None else DEFAULT_AXIS.get(jtype, np.zeros(3)),
@@ -214,20 +238,34 @@ class KinModel:
                 norm = np.linalg.norm(axis)
                 axes.append(axis / norm if norm > 0 else axis)
                 block = self._mimic_target(frame) if joint.mimic else self._block_by_frame[frame.name]
-                qidx.append(range(block.start, block.start + d))
+                qidx.append(list(range(block.start, block.start + d)))
                 mult.append(joint.multiplier if joint.mimic else 1.0)
                 offset.append(joint.offset if joint.mimic else 0.0)
-            J = len(links)
-            groups.append(JointGroup(jtype, np.array(links), np.array(axes).reshape(J, 3),
-                                     np.array(qidx, dtype=int).reshape(J, d), np.array(mult).reshape(J, 1),
-                                     np.array(offset).reshape(J, 1), slice(m, m + J * d)))
-            for k, idx in zip(links, qidx, strict=True):
                 motion_link.extend([k] * d)
-                motion_var.extend(idx)
-            m += J * d
+                motion_var.extend(qidx[-1])
+            J = k1 - k0
+            ax = np.array(axes).reshape(J, 3)
+            A = self.A[k0:k1]
+            K = skew(ax)
+            kind = "hinge" if jtype in HINGES else "slider" if jtype in SLIDERS else "general"
+            groups.append(JointGroup(jtype, kind, slice(k0, k1), ax, np.array(qidx, dtype=int).reshape(J, d),
+                                     np.array(mult).reshape(J, 1), np.array(offset).reshape(J, 1),
+                                     slice(m, m + J * d), A, A[:, :3, :3] @ K, A[:, :3, :3] @ K @ K,
+                                     np.einsum("jab,jb->ja", A[:, :3, :3], ax)))
+            k0 = k1
+        M = len(motion_link)
         self.groups: tuple[JointGroup, ...] = tuple(groups)
         self.motion_link = np.array(motion_link, dtype=int)
         self.motion_var = np.array(motion_var, dtype=int)
+        # motion columns of hinges and sliders in link coordinates are constant: w = a or dt = a, times the
+        # mimic multiplier; 'general' groups overwrite their entries at every evaluation
+        self.const_w, self.const_dt = np.zeros((M, 3)), np.zeros((M, 3))
+        for g in groups:
+            if g.kind == "hinge":
+                self.const_w[g.motions] = g.axes * g.mult
+            elif g.kind == "slider":
+                self.const_dt[g.motions] = g.axes * g.mult
+        self.all_constant = all(g.kind != "general" for g in groups)
 
     def _mimic_target(self, frame: KinFrame) -> VarBlock:
         joint = frame.joint
@@ -243,16 +281,20 @@ class KinModel:
         own: dict[int, list[int]] = {}
         for mi, k in enumerate(self.motion_link):
             own.setdefault(int(k), []).append(mi)
-        ancestors: list[list[int]] = []
-        for k in range(self.n_links):
+        ancestors: list[list[int]] = [[] for _ in range(self.n_links)]
+        for k in self.topo_links:
             par = self.link_parent[k]
-            ancestors.append((ancestors[par] if par < self.n_links else []) + own.get(k, []))
+            ancestors[k] = (ancestors[par] if par < self.n_links else []) + own.get(k, [])
         pl = [k for k in range(self.n_links) for _ in ancestors[k]]
         pm = [mi for k in range(self.n_links) for mi in ancestors[k]]
-        self.pair_link = np.array(pl, dtype=int)
-        self.pair_motion = np.array(pm, dtype=int)
-        self.pair_flat = self.pair_link * self.n_vars + self.motion_var[self.pair_motion]
-        self.pairs_unique = len(set(self.pair_flat.tolist())) == len(self.pair_flat)
+        self.pair_link = np.array(pl, dtype=int)  # (P,) link of each nonzero Jacobian column
+        self.pair_motion = np.array(pm, dtype=int)  # (P,) the DoF motion it comes from
+        self.pair_var = self.motion_var[self.pair_motion]  # (P,) the variable (column) it lands in
+        counts = np.array([len(a) for a in ancestors] + [0], dtype=int)  # world link: no DoFs
+        self.pair_count = counts
+        self.pair_start = np.concatenate(([0], np.cumsum(counts)[:-1]))
+        flat = self.pair_link * max(self.n_vars, 1) + self.pair_var
+        self.pairs_unique = len(set(flat.tolist())) == len(flat)
 
     # -- queries -----------------------------------------------------------------------
     def frame_index(self, frames: str | int | Sequence[str | int]) -> np.ndarray:
@@ -276,9 +318,21 @@ class KinModel:
         """The variables of a joint, by joint name or by the name of the frame carrying it."""
         found = self._block_by_name.get(name) or self._block_by_frame.get(name)
         if found is None:
-            known = ", ".join(b.name for b in self.blocks[:12])
-            raise KinError(f"no joint with DoFs named '{name}'; known: {known}{', ...' if len(self.blocks) > 12 else ''}")
+            known = ", ".join(b.name for b in self.blocks[:12]) + (", ..." if len(self.blocks) > 12 else "")
+            raise KinError(f"no joint with DoFs named '{name}'; known: {known or 'none'}")
         return found
+
+    def configuration(self, values: Mapping[str, float | Sequence[float]], q: np.ndarray | None = None) -> np.ndarray:
+        """A copy of q (default q0) with joints set by name: a number for 1-DoF joints, a sequence otherwise."""
+        out = (self.q0 if q is None else np.asarray(q, dtype=float)).copy()
+        for name, value in values.items():
+            block = self.block(name)
+            numbers = np.atleast_1d(np.asarray(value, dtype=float))
+            if numbers.size != block.size:
+                raise KinError(f"joint {block.name} ({block.type.name}) takes {block.size} numbers "
+                               f"({', '.join(block.labels)}); got {numbers.size}")
+            out[block.slice] = numbers
+        return out
 
     @property
     def var_names(self) -> tuple[str, ...]:

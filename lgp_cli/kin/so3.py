@@ -1,4 +1,4 @@
-"""Batched rotation algebra on numpy arrays: quaternions (w, x, y, z), rotation matrices, cross products.
+"""Batched rotation algebra on numpy arrays: quaternions (w, x, y, z), rotation matrices, skew matrices.
 
 Every function takes leading batch dimensions `...` and never loops in Python, so forward kinematics
 can evaluate all time slices of a path at once.
@@ -9,13 +9,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..lang.transform import Pose
-
-
-def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a × b over the last axis (length 3), broadcasting; faster than np.cross for small stacks."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0), axis=-1)
 
 
 def skew(v: np.ndarray) -> np.ndarray:
@@ -70,32 +63,6 @@ def matrix_to_quat(R: np.ndarray) -> np.ndarray:
     q *= np.where(q[:, :1] < 0, -1.0, 1.0)
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     return q.reshape(R.shape[:-2] + (4,))
-
-
-def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product a ⊗ b over the last axis (length 4), broadcasting."""
-    aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    return np.stack((aw * bw - ax * bx - ay * by - az * bz,
-                     aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw), axis=-1)
-
-
-def quat_rate_matrix(q: np.ndarray) -> np.ndarray:
-    """(..., 4) raw quaternion -> (..., 3, 4) G with ω = G dq for the rotation of q/|q|.
-
-    ω is the angular velocity in the frame the rotation maps *into* (the parent frame):
-    ω = (2/|q|) vec(dq ⊗ q̂*). The radial direction dq ∝ q maps to ω = 0, so this is the exact derivative
-    of the normalized rotation; an optimizer must keep |q| away from 0 (e.g. a norm penalty).
-    """
-    n = np.linalg.norm(q, axis=-1, keepdims=True)
-    qh = q / n
-    w, u = qh[..., 0], qh[..., 1:]
-    G = np.empty(q.shape[:-1] + (3, 4))
-    G[..., :, 0] = -u
-    G[..., :, 1:] = w[..., None, None] * np.eye(3) + skew(u)
-    return G * (2.0 / n)[..., None]
 
 
 def axis_angle_matrix(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
