@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from conftest import DOMAINS
+
 from lgp_cli.lang.domain import load_domain
 from lgp_cli.lang.scene import load_scene
 from lgp_cli.logic.problem import make_problem

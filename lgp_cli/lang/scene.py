@@ -20,7 +20,6 @@ from .parse import read_graph
 from .transform import Pose, parse_transform, pose_from_numbers, quat_from_axis_angle
 from .urdf import expand_robot
 
-
 DEFAULT_MASS = 1.0  # [kg] of a frame without `mass=`: RAI's unit masses
 
 

@@ -8,8 +8,8 @@ last frame is in when it starts.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 from ..lang.vocabulary import GEO_SYMBOLS, GeoKind, GeoLiteral
 

@@ -1,0 +1,251 @@
+"""A skeleton on a level's time grid, turned into terms: `build_problem` is pure and needs no solver.
+
+Weights (sum-of-squares costs enter as scale = sqrt(weight)): homing 1e-2 on robot joints, control
+cost 1 on joint velocities (pose: none; sequence: between keyframes) or 1e-1 on accelerations (path),
+collision penalty 1e2 below a 2 cm margin (sequence), collisions as hard inequalities d >= 5 mm (path,
+unless `collisions` says otherwise). Physics (flight, sliding, impulses) exists at the path level only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..kin.distance import DistanceQuery
+from ..kin.world import World
+from ..lang.scene import DEFAULT_MASS
+from .evaluation import PathKinematics
+from .features import (
+    GRAVITY,
+    Above,
+    CollisionPenalty,
+    ControlCost,
+    Distance,
+    Flight,
+    Homing,
+    Impulse,
+    Inside,
+    NoJump,
+    OnSurface,
+    QuatNorm,
+    Term,
+)
+from .layout import Layout, build_layout
+from .modes import DYNAMIC_KINDS, ModePlan, plan_modes
+from .nlp import NLP
+from .skeleton import OPEN, SkeletonEntry
+from .timing import TimeGrid, make_grid
+
+INSIDE_MARGIN = 0.01  # [m] the gripper point stays this far inside the object's box
+ABOVE_MARGIN = 0.01  # [m]
+PENALTY_MARGIN = 0.02  # [m]
+HARD_MARGIN = 0.005  # [m]
+PRUNE_DISTANCE = 0.15  # [m] pairs farther apart than this at every slice of the start guess are left out
+
+
+@dataclass(frozen=True)
+class Settings:
+    steps: int = 10  # path slices per phase
+    collisions: str = "auto"  # auto (sequence: penalty, path: hard) | off | penalty | hard
+    friction: float = 0.0  # Coulomb coefficient of sliding (dynamicOn)
+    gravity: float = 9.81  # [m/s²]
+    durations: dict = field(default_factory=dict)  # action name -> phase duration [s]
+
+    def as_dict(self) -> dict:
+        return {"steps": self.steps, "collisions": self.collisions, "friction": self.friction,
+                "gravity": self.gravity, "durations": dict(self.durations)}
+
+
+@dataclass
+class Problem:
+    """One level's NLP with what is needed to read its solution."""
+
+    grid: TimeGrid
+    modes: ModePlan
+    layout: Layout
+    terms: list[Term]
+    nlp: NLP
+
+    def __repr__(self) -> str:
+        return f"Problem({self.grid!r}, {self.nlp!r})"
+
+
+def _group_frames(layout: Layout, s: int, frame: str) -> set[str]:
+    """Frames rigidly attached to `frame` in slice s's tree (the hand with its fingers, a tool's parts)."""
+    model = layout.trees[layout.tree_of[s]].model
+    link = model.link_of[model.index[frame]]
+    return {name for i, name in enumerate(model.names) if model.link_of[i] == link}
+
+
+def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry],
+              grid: TimeGrid) -> dict[int, set[frozenset]]:
+    """Per slice, the pairs of frame groups that may touch: a mode's two sides, a touch at its slice."""
+    allowed: dict[int, list[tuple[set[str], set[str]]]] = {s: [] for s in range(grid.T)}
+    for seg in modes.segments:
+        if seg.parent is None:
+            continue
+        for s in range(seg.start, seg.end + 1):
+            allowed[s].append((_group_frames(layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
+    for e in entries:
+        if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:
+            first = max(grid.slice_of(e.start), 0)
+            last = grid.T - 1 if e.end == OPEN else max(grid.slice_of(e.end), first)
+            for s in range(max(first - 1, 0), min(last + 1, grid.T - 1) + 1):
+                allowed[s].append((_group_frames(layout, s, e.frames[0]), _group_frames(layout, s, e.frames[1])))
+    out: dict[int, set[frozenset]] = {}
+    for s, groups in allowed.items():
+        out[s] = {frozenset((a, b)) for ga, gb in groups for a in ga for b in gb if a != b}
+    return out
+
+
+def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[frozenset]], x: np.ndarray,
+                      prune: float | None) -> dict[tuple[str, str], list[int]]:
+    """Collision pairs to watch and the slices to watch them at: not intended there, and (with `prune`)
+    within `prune` metres at some slice of x."""
+    pk = PathKinematics(layout, x)
+    out: dict[tuple[str, str], list[int]] = {}
+    queries: dict[tuple[str, str], DistanceQuery] = {}
+    static = {s.frame for s in world.shapes if world.model.link_name(s.frame) == "world"}
+    for s in range(layout.grid.T):
+        model = layout.trees[layout.tree_of[s]].model
+        for a, b in world.pairs_for(model):
+            key = (a.frame, b.frame)
+            if frozenset(key) in intended[s] or (a.frame in static and b.frame in static):
+                continue
+            if prune is not None:
+                q = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
+                if q(*pk.rot_and_pos(a.frame, s), *pk.rot_and_pos(b.frame, s)).distance > prune:
+                    continue
+            out.setdefault(key, []).append(s)
+    return out
+
+
+def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str], level: str,
+                  settings: Settings, x_init: np.ndarray | None = None,
+                  grid: TimeGrid | None = None) -> Problem:
+    """The NLP of one level. `actions` are the action names (for durations); `x_init` a start guess."""
+    from .timing import durations_for
+
+    grid = grid or make_grid(level, durations_for(actions, settings.durations), settings.steps)
+    modes = plan_modes(world, entries, grid)
+    layout = build_layout(world.model, modes, grid)
+    if x_init is not None:
+        layout.x0 = np.clip(x_init, layout.lb, layout.ub)
+    T, nr = grid.T, layout.n_robot
+    home = world.model.q0[:nr]
+    terms: list[Term] = [Homing("homing", "sos", (), tuple(s for s in range(T) for _ in range(nr)), scale=0.1,
+                                n_robot=nr, home=home)]
+    if level != "pose":
+        scale = 1.0 if grid.order == 1 else np.sqrt(0.1)
+        terms.append(ControlCost("control", "sos", (), tuple(s for s in range(T) for _ in range(nr)), scale=scale,
+                                 n_robot=nr, times=grid.times, order=grid.order, q_start=home))
+    if layout.quat_blocks:
+        terms.append(QuatNorm("quaternion norm", "sos", (), tuple(0 for _ in layout.quat_blocks), scale=1.0,
+                              blocks_x=layout.quat_blocks))
+    touches: dict[tuple[str, str, int], Distance] = {}
+    for e in entries:
+        s = grid.slice_of(e.start)
+        if s < 0:
+            continue
+        if e.symbol == "inside":
+            g, b = e.frames
+            size = np.asarray(world.scene.frames[b].shape.size[:3]) if world.scene.frames[b].shape else np.zeros(3)
+            half = np.maximum(size / 2 - INSIDE_MARGIN, 0.005)
+            terms.append(Inside("inside", "ineq", e.frames, (s,) * 6, scale=1.0, half=half, s=s))
+        elif e.symbol == "above":
+            b, t = e.frames
+            size = np.asarray(world.scene.frames[t].shape.size[:2])
+            terms.append(Above("above", "ineq", e.frames, (s,) * 4, half=np.maximum(size / 2 - ABOVE_MARGIN, 0.005),
+                               s=s))
+        elif e.symbol == "touch":
+            term = _distance(world, e.frames, (s,), "touch")
+            touches[(*e.frames, s)] = term
+            terms.append(term)
+        elif e.symbol == "touchWhile":
+            last = T - 1 if e.end == OPEN else grid.slice_of(e.end)
+            terms.append(_distance(world, e.frames, tuple(range(s, last + 1)), "touchWhile"))
+        elif e.symbol == "onSurface":
+            t, b = e.frames
+            last = T - 1 if e.end == OPEN else grid.slice_of(e.end)
+            slices = tuple(k for k in range(s, last + 1) for _ in range(3))
+            terms.append(OnSurface("onSurface", "eq", e.frames, slices, height=world.resting_height(t, b)))
+    if grid.order == 2:
+        terms.extend(_physics(world, entries, grid, modes, touches, settings))
+    terms.extend(_no_jumps(modes, grid))
+    terms.extend(_collisions(world, layout, modes, entries, grid, settings, level))
+    return Problem(grid, modes, layout, terms, NLP(layout, terms))
+
+
+def _distance(world: World, frames: tuple[str, ...], slices: tuple[int, ...], name: str) -> Distance:
+    a, b = (world.shape(f) for f in frames)
+    return Distance(name, "eq", frames, slices, query=DistanceQuery(a.geometry, b.geometry, 1e-8))
+
+
+def _no_jumps(modes: ModePlan, grid: TimeGrid) -> list[Term]:
+    """Objects keep their pose across a switch, except when released into flight or landing from it."""
+    out: list[Term] = []
+    for seg in modes.segments:
+        if seg.kind == "initial":
+            continue
+        before = modes.segment_at(seg.frame, seg.start - 1)
+        prev = before.kind if before is not None else "initial"
+        if prev in DYNAMIC_KINDS or (seg.kind in DYNAMIC_KINDS and prev == "stable"):
+            continue
+        out.append(NoJump("no jump", "eq", (seg.frame,), (seg.start,) * 12, s=seg.start))
+    return out
+
+
+def _mass(world: World, frame: str) -> float:
+    f = world.scene.frames[world.model.rigid_root(frame)]
+    return f.mass or world.scene.frames[frame].mass or DEFAULT_MASS
+
+
+def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePlan,
+             touches: dict, settings: Settings) -> list[Term]:
+    out: list[Term] = []
+    hits = {}
+    for e in entries:
+        if e.symbol == "impulse":
+            s = grid.slice_of(e.start)
+            if 0 <= s < grid.T - 1:
+                hits[(e.frames[1], s)] = e
+                touch = touches.get((*e.frames, s))
+                masses = (_mass(world, e.frames[0]), _mass(world, e.frames[1]))
+                out.append(Impulse("impulse", "eq", e.frames, (s,) * 6, times=grid.times, masses=masses, s=s,
+                                   touch=touch))
+    gravity = np.array([0.0, 0.0, -settings.gravity]) if settings.gravity != 9.81 else GRAVITY
+    for seg in modes.segments:
+        if seg.kind not in DYNAMIC_KINDS:
+            continue
+        first = seg.start + 1 if (seg.frame, seg.start) in hits else seg.start
+        slices = [t for t in range(max(first, 1), seg.end + 1) if t + 1 <= grid.T - 1]
+        if not slices:
+            continue
+        rows = tuple(t for t in slices for _ in range(6))
+        out.append(Flight("flight" if seg.kind == "dynamic" else "sliding", "eq", (seg.frame,), rows,
+                          times=grid.times, planar=seg.kind == "dynamicOn", friction=settings.friction,
+                          gravity=gravity))
+    return out
+
+
+def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry], grid: TimeGrid,
+                settings: Settings, level: str) -> list[Term]:
+    mode = settings.collisions
+    if mode == "auto":
+        mode = "hard" if level == "path" else "penalty" if level == "sequence" else "off"
+    if mode == "off":
+        return []
+    intended = _intended(world, layout, modes, entries, grid)
+    watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE)
+    out: list[Term] = []
+    for (a, b), slices in watch.items():
+        qa, qb = world.shape(a), world.shape(b)
+        query = DistanceQuery(qa.geometry, qb.geometry, 1e-6)
+        if mode == "hard":
+            out.append(Distance("collision", "ineq", (a, b), tuple(slices), query=query, target=HARD_MARGIN,
+                                as_margin=True))
+        else:
+            out.append(CollisionPenalty("collision", "sos", (a, b), tuple(slices), scale=10.0,
+                                        pairs=[(query, a, b)], margin=PENALTY_MARGIN))
+    return out

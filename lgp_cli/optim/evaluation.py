@@ -1,0 +1,86 @@
+"""The kinematics of a whole path at one x: poses and Jacobians of any frame at any slice.
+
+Slices of one mode tree are evaluated together (one batched forward kinematics per tree); prefix
+slices (s < 0) hold the start configuration and have no Jacobian. Jacobians are returned with the
+x-columns they belong to, so features never see the per-tree layouts.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..kin.fk import Kinematics, forward
+from .layout import Layout
+
+
+class PathKinematics:
+    def __init__(self, layout: Layout, x: np.ndarray) -> None:
+        self.layout = layout
+        self.x = x
+        self.kins: list[Kinematics] = layout.kinematics(x)
+        self.home = forward(layout.base)  # the prefix configuration
+        self._cache: dict = {}
+
+    def _where(self, s: int) -> tuple[int, int]:
+        j = int(self.layout.tree_of[s])
+        return j, s - self.layout.trees[j].first
+
+    def _per_tree(self, what: str, frame: str | int, j: int) -> np.ndarray:
+        key = (what, frame, j)
+        hit = self._cache.get(key)
+        if hit is None:
+            kin = self.kins[j]
+            hit = {"pos": kin.position, "rot": kin.rotation, "jpos": kin.jacobian_pos,
+                   "jang": kin.jacobian_ang}[what](frame)
+            self._cache[key] = hit
+        return hit
+
+    def pos(self, frame: str | int, s: int) -> np.ndarray:
+        """(3,) world position [m] of `frame` at slice s."""
+        if s < 0:
+            return self._per_home("pos", frame)
+        j, r = self._where(s)
+        return self._per_tree("pos", frame, j)[r]
+
+    def rot(self, frame: str | int, s: int) -> np.ndarray:
+        """(3, 3) world rotation of `frame` at slice s."""
+        if s < 0:
+            return self._per_home("rot", frame)
+        j, r = self._where(s)
+        return self._per_tree("rot", frame, j)[r]
+
+    def jpos(self, frame: str | int, s: int) -> np.ndarray | None:
+        """(3, n_s) position Jacobian w.r.t. the slice's columns, None for prefix slices."""
+        if s < 0:
+            return None
+        j, r = self._where(s)
+        return self._per_tree("jpos", frame, j)[r]
+
+    def jang(self, frame: str | int, s: int) -> np.ndarray | None:
+        """(3, n_s) angular-velocity Jacobian (world ω), None for prefix slices."""
+        if s < 0:
+            return None
+        j, r = self._where(s)
+        return self._per_tree("jang", frame, j)[r]
+
+    def jpoint(self, frame: str | int, s: int, point: np.ndarray) -> np.ndarray | None:
+        """(3, n_s) Jacobian of a world point fixed on `frame`: v = v_frame + ω × (point − p_frame)."""
+        if s < 0:
+            return None
+        Jp, Jw = self.jpos(frame, s), self.jang(frame, s)
+        dx, dy, dz = point - self.pos(frame, s)
+        return Jp - np.array([[0.0, -dz, dy], [dz, 0.0, -dx], [-dy, dx, 0.0]]) @ Jw
+
+    def columns(self, s: int) -> np.ndarray:
+        return self.layout.slice_columns(s)
+
+    def rot_and_pos(self, frame: str | int, s: int) -> tuple[np.ndarray, np.ndarray]:
+        return self.rot(frame, s), self.pos(frame, s)
+
+    def _per_home(self, what: str, frame: str | int) -> np.ndarray:
+        key = ("home", what, frame)
+        hit = self._cache.get(key)
+        if hit is None:
+            hit = (self.home.position(frame) if what == "pos" else self.home.rotation(frame))[0]
+            self._cache[key] = hit
+        return hit

@@ -1,0 +1,343 @@
+"""Objective terms: each returns its rows' values and analytic Jacobian blocks at one x.
+
+A term is a cost (sum of squares), an equality (= 0) or an inequality (<= 0). `evaluate` returns the
+values (R,) and blocks (first row, x-columns (c,), Jacobian (r, c)); a term returns the same blocks,
+with the same shapes, at every x, so the NLP's sparsity structure is computed once. Units: rows of
+positions are metres, of angles radians, of velocities m/s; weights are applied as `scale`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .evaluation import PathKinematics
+
+Block = tuple[int, np.ndarray, np.ndarray]
+
+GRAVITY = np.array([0.0, 0.0, -9.81])  # [m/s²]
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    """[v]×, so that [v]× w = v × w."""
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _vee(M: np.ndarray) -> np.ndarray:
+    """The rotation vector of a near-identity rotation matrix (small-angle log map)."""
+    return 0.5 * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]])
+
+
+def rotation_gap(Ra: np.ndarray, Rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """r = vee(skew(Raᵀ Rb)) (≈ the rotation vector from a to b, in a's frame) and D (3, 3) with
+    dr = D (ω_b − ω_a) for world angular velocities ω: D = ½ (tr(M) I − M) Raᵀ, M = Raᵀ Rb."""
+    M = Ra.T @ Rb
+    return _vee(M), 0.5 * (np.trace(M) * np.eye(3) - M) @ Ra.T
+
+
+@dataclass
+class Term:
+    name: str
+    kind: str  # "sos" | "eq" | "ineq"
+    frames: tuple[str, ...]
+    slices: tuple[int, ...]  # the slice each row belongs to, for reports (len = rows)
+    scale: float = 1.0
+
+    @property
+    def rows(self) -> int:
+        return len(self.slices)
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.kind} {self.name} {' '.join(self.frames)}: {self.rows} rows)"
+
+
+# --------------------------------------------------------------------------- robot joint costs
+
+@dataclass(repr=False)
+class ControlCost(Term):
+    """Joint velocities (order 1) or accelerations (order 2) of the robot, time-integrated:
+    rows sqrt(dt)·H·d^k q/dt^k, so the cost approximates ∫ |q^(k)|² dt."""
+
+    n_robot: int = 0
+    times: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    order: int = 1
+    q_start: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        n, T = self.n_robot, len(self.times)
+        q = pk.layout.robot_joints(pk.x)
+        prefix = np.repeat(self.q_start[None], self.order, axis=0)
+        Q = np.concatenate((prefix, q))  # (order + T, n)
+        t = np.concatenate((np.zeros(self.order), self.times))
+        dt = np.diff(t)  # (order + T - 1,); prefix gaps are 0 -> treat as the first dt
+        dt[dt <= 0] = dt[dt > 0][0] if np.any(dt > 0) else 1.0
+        values, blocks = [], []
+        for s in range(T):
+            i = s + self.order  # index in Q
+            if self.order == 1:
+                h = dt[i - 1]
+                coef = {s: 1.0 / h, s - 1: -1.0 / h}
+            else:
+                h1, h2 = dt[i - 2], dt[i - 1]
+                hm = 0.5 * (h1 + h2)
+                coef = {s: 1.0 / (h2 * hm), s - 1: -(1.0 / h2 + 1.0 / h1) / hm, s - 2: 1.0 / (h1 * hm)}
+                h = hm
+            w = self.scale * np.sqrt(h)
+            val = sum(c * (Q[k + self.order]) for k, c in coef.items())
+            values.append(w * val)
+            for k, c in coef.items():
+                if k >= 0:
+                    blocks.append((s * n, np.arange(k * n, (k + 1) * n), np.eye(n) * (w * c)))
+        return np.concatenate(values) if values else np.zeros(0), blocks
+
+
+@dataclass(repr=False)
+class Homing(Term):
+    """Robot joints near their home posture: rows scale·(q_s − q_home)."""
+
+    n_robot: int = 0
+    home: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        q = pk.layout.robot_joints(pk.x)
+        n = self.n_robot
+        blocks = [(s * n, np.arange(s * n, (s + 1) * n), np.eye(n) * self.scale) for s in range(q.shape[0])]
+        return (self.scale * (q - self.home)).ravel(), blocks
+
+
+@dataclass(repr=False)
+class QuatNorm(Term):
+    """Free-joint quaternions of unit length: rows scale·(|q|² − 1)."""
+
+    blocks_x: list[np.ndarray] = field(default_factory=list)
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        values = np.array([np.dot(pk.x[b], pk.x[b]) - 1.0 for b in self.blocks_x]) * self.scale
+        blocks = [(i, b, (2.0 * self.scale * pk.x[b])[None]) for i, b in enumerate(self.blocks_x)]
+        return values, blocks
+
+
+# --------------------------------------------------------------------------- geometry at a slice
+
+@dataclass(repr=False)
+class Inside(Term):
+    """The origin of gripper G lies inside object B's box: ±p_i − (half_i − margin) <= 0, p = G in B."""
+
+    half: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    s: int = 0
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        g, b = self.frames
+        R, p_b = pk.rot(b, self.s), pk.pos(b, self.s)
+        d = pk.pos(g, self.s) - p_b
+        p = R.T @ d
+        J = R.T @ (pk.jpos(g, self.s) - pk.jpos(b, self.s) + _skew(d) @ pk.jang(b, self.s))
+        value = self.scale * np.concatenate((p - self.half, -p - self.half))
+        return value, [(0, pk.columns(self.s), self.scale * np.vstack((J, -J)))]
+
+
+@dataclass(repr=False)
+class Above(Term):
+    """The centre of B lies over T's top face: ±x, ±y of B in T's frame within T's half sizes."""
+
+    half: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    s: int = 0
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        b, t = self.frames
+        R, p_t = pk.rot(t, self.s), pk.pos(t, self.s)
+        d = pk.pos(b, self.s) - p_t
+        p = (R.T @ d)[:2]
+        J = (R.T @ (pk.jpos(b, self.s) - pk.jpos(t, self.s) + _skew(d) @ pk.jang(t, self.s)))[:2]
+        value = self.scale * np.concatenate((p - self.half, -p - self.half))
+        return value, [(0, pk.columns(self.s), self.scale * np.vstack((J, -J)))]
+
+
+@dataclass(repr=False)
+class Distance(Term):
+    """Signed distance of shapes A and B at each slice: d − target (eq: touch) or margin − d (ineq)."""
+
+    query: object = None  # kin.distance.DistanceQuery
+    target: float = 0.0
+    as_margin: bool = False  # True: rows margin − d <= 0 with target as margin
+    last_normals: dict = field(default_factory=dict)  # slice -> a-to-b unit normal at the last evaluation
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        a, b = self.frames
+        values, blocks = [], []
+        for i, s in enumerate(self.slices):
+            hit = self.query(*pk.rot_and_pos(a, s), *pk.rot_and_pos(b, s))
+            self.last_normals[s] = hit.normal
+            J = hit.normal @ (pk.jpoint(b, s, hit.point_b) - pk.jpoint(a, s, hit.point_a))
+            sign = -1.0 if self.as_margin else 1.0
+            values.append(sign * (hit.distance - self.target))
+            blocks.append((i, pk.columns(s), self.scale * sign * J[None]))
+        return self.scale * np.array(values), blocks
+
+
+@dataclass(repr=False)
+class OnSurface(Term):
+    """B stays upright at resting height on T's top plane: z of B in T = h; B's z axis ⟂ T's plane."""
+
+    height: float = 0.0
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        t, b = self.frames
+        values, blocks = [], []
+        for i, s in enumerate(self.slices[::3]):
+            Rt, pt = pk.rot(t, s), pk.pos(t, s)
+            d = pk.pos(b, s) - pt
+            Jw_t = pk.jang(t, s)
+            Jz = (Rt.T @ (pk.jpos(b, s) - pk.jpos(t, s) + _skew(d) @ Jw_t))[2]
+            zb = pk.rot(b, s)[:, 2]
+            # (Rt^T zb)_xy; d zb = ω_b × zb, d Rt^T v = Rt^T (dv − ω_t × v)
+            dzb = -_skew(zb) @ pk.jang(b, s) + _skew(zb) @ Jw_t
+            Jup = (Rt.T @ dzb)[:2]
+            values.extend([(Rt.T @ d)[2] - self.height, *(Rt.T @ zb)[:2]])
+            blocks.append((3 * i, pk.columns(s), self.scale * np.vstack((Jz[None], Jup))))
+        return self.scale * np.array(values), blocks
+
+
+def rotation_columns_jacobian(R: np.ndarray, Jw: np.ndarray) -> np.ndarray:
+    """(9, n): d [c0; c1; c2] / dx for the columns c_i of R rotating with world angular velocity Jw ẋ
+    (dc = ω × c = −[c]× ω)."""
+    return np.vstack([-_skew(R[:, i]) @ Jw for i in range(3)])
+
+
+@dataclass(repr=False)
+class NoJump(Term):
+    """An object does not teleport at a switch: its world pose at slice s equals that at s − 1
+    (3 position rows [m], 9 rows comparing the rotation matrices' columns)."""
+
+    s: int = 0
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        (f,) = self.frames
+        s = self.s
+        dp = pk.pos(f, s) - pk.pos(f, s - 1)
+        dR = (pk.rot(f, s) - pk.rot(f, s - 1)).T.ravel()  # columns stacked
+        blocks = []
+        for k, sign in ((s, 1.0), (s - 1, -1.0)):
+            Jp, Jw = pk.jpos(f, k), pk.jang(f, k)
+            if Jp is not None:
+                Jr = rotation_columns_jacobian(pk.rot(f, k), Jw)
+                blocks.append((0, pk.columns(k), self.scale * sign * np.vstack((Jp, Jr))))
+        return self.scale * np.concatenate((dp, dR)), blocks
+
+
+def _second_difference(times: np.ndarray, t: int) -> tuple[float, float, float, float, float]:
+    """Coefficients of p(t−1), p(t), p(t+1) in the acceleration at slice t, and the steps h1, h2 [s]
+    (slice −1 is the prefix at time 0)."""
+    h1 = times[t] - (times[t - 1] if t >= 1 else 0.0)
+    h2 = times[t + 1] - times[t]
+    hm = 0.5 * (h1 + h2)
+    return 1.0 / (h1 * hm), -(1.0 / h1 + 1.0 / h2) / hm, 1.0 / (h2 * hm), h1, h2
+
+
+@dataclass(repr=False)
+class Flight(Term):
+    """Ballistic flight of B at slices `slices[::6]`: acceleration = gravity, angular velocity constant.
+    With `friction` >= 0 and `planar`, B slides instead: horizontal deceleration μ g along its velocity."""
+
+    times: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    planar: bool = False
+    friction: float = 0.0
+    gravity: np.ndarray = field(default_factory=lambda: GRAVITY.copy())
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        (b,) = self.frames
+        values, blocks = [], []
+        for i, t in enumerate(self.slices[::6]):
+            c_prev, c_mid, c_next, h1, h2 = _second_difference(self.times, t)
+            coefs = ((t - 1, c_prev), (t, c_mid), (t + 1, c_next))
+            acc = sum(c * pk.pos(b, k) for k, c in coefs)
+            r2, D2 = rotation_gap(pk.rot(b, t), pk.rot(b, t + 1))
+            r1, D1 = rotation_gap(pk.rot(b, t - 1), pk.rot(b, t))
+            w_rate = r2 / h2 - r1 / h1  # change of angular velocity (body frames), zero in free flight
+            dtarget = np.zeros((3, 3))  # d target / d v(t→t+1)
+            target = self.gravity
+            if self.planar:
+                target = np.zeros(3)
+                v = (pk.pos(b, t + 1) - pk.pos(b, t)) / h2
+                speed = float(np.linalg.norm(v[:2]))
+                if self.friction > 0 and speed > 1e-6:  # Coulomb: deceleration μ g against the motion
+                    u = v[:2] / speed
+                    target[:2] = -self.friction * 9.81 * u
+                    dtarget[:2, :2] = -self.friction * 9.81 * (np.eye(2) - np.outer(u, u)) / speed
+            values.extend([*(acc - target), *w_rate])
+            for k, c in coefs:
+                Jp, Jw = pk.jpos(b, k), pk.jang(b, k)
+                if Jp is None:
+                    continue
+                dv = {t + 1: 1.0 / h2, t: -1.0 / h2, t - 1: 0.0}[k]  # coefficient of p(k) in v(t→t+1)
+                Dw = {t + 1: D2 / h2, t: -D2 / h2 - D1 / h1, t - 1: D1 / h1}[k]
+                blocks.append((6 * i, pk.columns(k), self.scale * np.vstack(((c * np.eye(3) - dv * dtarget) @ Jp,
+                                                                             Dw @ Jw))))
+        return self.scale * np.array(values), blocks
+
+
+@dataclass(repr=False)
+class Impulse(Term):
+    """A hit at slice s: m_A Δv_A + m_B Δv_B = 0 (3 rows) and Δv_B along the contact normal n from A to
+    B (3 rows: Δv_B − n (n·Δv_B)); Δv = v(s→s+1) − v(s−1→s). The normal is held fixed in the Jacobian."""
+
+    times: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    masses: tuple[float, float] = (1.0, 1.0)
+    s: int = 0
+    touch: Distance | None = None  # supplies the normal of the contact at slice s
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        a, b = self.frames
+        s = self.s
+        h1 = self.times[s] - (self.times[s - 1] if s >= 1 else 0.0)
+        h2 = self.times[s + 1] - self.times[s]
+        coef = {s + 1: 1.0 / h2, s: -1.0 / h2 - 1.0 / h1, s - 1: 1.0 / h1}
+
+        def dv(f: str) -> np.ndarray:
+            return sum(c * pk.pos(f, k) for k, c in coef.items())
+
+        n = self.touch.last_normals.get(s) if self.touch is not None else None
+        if n is None:
+            n = np.zeros(3)
+        P = np.eye(3) - np.outer(n, n)
+        ma, mb = self.masses
+        dva, dvb = dv(a), dv(b)
+        values = np.concatenate((ma * dva + mb * dvb, P @ dvb))
+        blocks = []
+        for k, c in coef.items():
+            Ja, Jb = pk.jpos(a, k), pk.jpos(b, k)
+            if Ja is None:
+                continue
+            blocks.append((0, pk.columns(k), self.scale * c * np.vstack((ma * Ja + mb * Jb, P @ Jb))))
+        return self.scale * values, blocks
+
+
+# --------------------------------------------------------------------------- collisions
+
+@dataclass(repr=False)
+class CollisionPenalty(Term):
+    """Sum over pairs of max(0, margin − d)² per slice as one cost row per (pair, slice) in `rows`."""
+
+    pairs: list = field(default_factory=list)  # [(DistanceQuery, frame a, frame b)]
+    margin: float = 0.02
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        values, blocks = [], []
+        per_slice = len(self.pairs)
+        for i, s in enumerate(self.slices[::per_slice] if per_slice else ()):
+            for p, (query, a, b) in enumerate(self.pairs):
+                hit = query(*pk.rot_and_pos(a, s), *pk.rot_and_pos(b, s))
+                gap = self.margin - hit.distance
+                row = i * per_slice + p
+                if gap > 0:
+                    J = hit.normal @ (pk.jpoint(b, s, hit.point_b) - pk.jpoint(a, s, hit.point_a))
+                    values.append(gap)
+                    blocks.append((row, pk.columns(s), -self.scale * J[None]))
+                else:
+                    values.append(0.0)
+                    blocks.append((row, pk.columns(s), np.zeros((1, len(pk.columns(s))))))
+        return self.scale * np.array(values), blocks

@@ -1,0 +1,115 @@
+"""The decision variables of a path: which entries of x drive the configuration of every slice.
+
+x = [robot joints of slice 0, ..., robot joints of slice T-1, object blocks...]. Each slice's tree
+(its mode tree, `kin.switch.mode_trees`) has a configuration q_s = x[index[s]]. A joint block of an
+object in a stable mode is one block of x shared by all the mode's slices (a grasp is one relative
+pose); in a dynamic mode every slice has its own block. Frame indices are the same in every tree.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..kin.fk import Kinematics, forward
+from ..kin.model import KinModel
+from ..kin.switch import ModeTree, mode_trees
+from .modes import DYNAMIC_KINDS, ModePlan
+from .timing import TimeGrid
+
+QUAT_BOUND = 1.5  # free-joint quaternion components stay in [-1.5, 1.5]; their norm is kept near 1
+
+
+@dataclass
+class Layout:
+    grid: TimeGrid
+    base: KinModel
+    trees: list[ModeTree]
+    tree_of: np.ndarray  # (T,) tree index of each slice
+    index: list[np.ndarray]  # per tree: (S_j, n_j) x-indices of its slices' configurations
+    n_robot: int
+    n: int  # len(x)
+    x0: np.ndarray
+    lb: np.ndarray
+    ub: np.ndarray
+    labels: list[str]  # one per entry of x, for reports
+    quat_blocks: list[np.ndarray]  # x-indices (4,) of every free-joint quaternion
+
+    def robot_slice(self, s: int) -> slice:
+        return slice(s * self.n_robot, (s + 1) * self.n_robot)
+
+    def slice_columns(self, s: int) -> np.ndarray:
+        """x-indices of slice s's configuration (n_s,)."""
+        j = self.tree_of[s]
+        return self.index[j][s - self.trees[j].first]
+
+    def block_columns(self, frame: str, s: int) -> np.ndarray | None:
+        """x-indices of the joint block on `frame` at slice s, or None if it has none there."""
+        j = self.tree_of[s]
+        model = self.trees[j].model
+        block = next((b for b in model.blocks if b.frame == frame), None)
+        return None if block is None else self.index[j][s - self.trees[j].first, block.slice]
+
+    def kinematics(self, x: np.ndarray) -> list[Kinematics]:
+        """Forward kinematics of every tree, batched over its slices."""
+        return [forward(tree.model, x[idx]) for tree, idx in zip(self.trees, self.index)]
+
+    def robot_joints(self, x: np.ndarray) -> np.ndarray:
+        """(T, n_robot) robot joint values per slice."""
+        return x[: self.grid.T * self.n_robot].reshape(self.grid.T, self.n_robot)
+
+    def __repr__(self) -> str:
+        return f"Layout({self.grid.T} slices, {len(self.trees)} trees, {self.n} variables)"
+
+
+def build_layout(base: KinModel, modes: ModePlan, grid: TimeGrid) -> Layout:
+    T = grid.T
+    trees = mode_trees(base, modes.switches, T)
+    robot_blocks = [b for b in base.blocks if b.frame in base.robot_frames or _is_robot(base, b.frame)]
+    n_robot = sum(b.size for b in robot_blocks)
+    x0 = [np.tile(base.q0[:n_robot], T)]
+    lb = [np.tile(base.limits[:n_robot, 0], T)]
+    ub = [np.tile(base.limits[:n_robot, 1], T)]
+    labels = [f"{label}@{s}" for s in range(T) for b in robot_blocks for label in b.labels]
+    quats: list[np.ndarray] = []
+    shared: dict[tuple, int] = {}
+    n = T * n_robot
+    tree_of = np.empty(T, dtype=int)
+    index: list[np.ndarray] = []
+    for j, tree in enumerate(trees):
+        model = tree.model
+        tree_of[tree.first: tree.last + 1] = j
+        if model.blocks[:len(robot_blocks)] != tuple(robot_blocks) and n_robot:
+            raise ValueError("a mode switch changed the robot's joints")  # pragma: no cover
+        S = tree.last - tree.first + 1
+        idx = np.empty((S, model.n_vars), dtype=int)
+        for r, s in enumerate(range(tree.first, tree.last + 1)):
+            idx[r, :n_robot] = np.arange(s * n_robot, (s + 1) * n_robot)
+        for block in model.blocks[len(robot_blocks):]:
+            seg = modes.segment_at(block.frame, tree.first)
+            per_slice = seg is not None and seg.kind in DYNAMIC_KINDS
+            keys = [(block.frame, seg.start if seg else -1, s if per_slice else None)
+                    for s in range(tree.first, tree.last + 1)]
+            for r, key in enumerate(keys):
+                if key not in shared:
+                    shared[key] = n
+                    x0.append(model.q0[block.slice])
+                    lo, hi = model.limits[block.slice, 0].copy(), model.limits[block.slice, 1].copy()
+                    if block.type.name == "free":
+                        lo[3:], hi[3:] = -QUAT_BOUND, QUAT_BOUND
+                        quats.append(np.arange(n + 3, n + 7))
+                    lb.append(lo)
+                    ub.append(hi)
+                    at = f"@{key[2]}" if key[2] is not None else f"@{tree.first}+"
+                    labels.extend(f"{label}{at}" for label in block.labels)
+                    n += block.size
+                idx[r, block.slice] = np.arange(shared[key], shared[key] + block.size)
+        index.append(idx)
+    return Layout(grid, base, trees, tree_of, index, n_robot, n, np.concatenate(x0), np.concatenate(lb),
+                  np.concatenate(ub), labels, quats)
+
+
+def _is_robot(model: KinModel, frame: str) -> bool:
+    joint = model.frames[model.index[frame]].joint
+    return bool(joint is not None and joint.robot)

@@ -1,0 +1,245 @@
+"""Terms assembled into one NLP with a fixed sparsity structure, solved with IPOPT (cyipopt).
+
+min Σ_cost r(x)²  s.t.  h(x) = 0,  g(x) <= 0,  lb <= x <= ub.
+The Hessian is Gauss–Newton, 2·J_rᵀJ_r + damping·I (constraint curvature ignored): exact enough near a
+solution of a sum of squares and far cheaper than a quasi-Newton approximation on path problems. `build_nlp`
+is pure; `solve_nlp` is the thin IPOPT call.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.sparse as sp
+
+from .evaluation import PathKinematics
+from .features import Term
+from .layout import Layout
+from .result import LevelResult, Violation
+
+
+@dataclass
+class _Group:
+    """Terms of one kind stacked: row offsets, and how raw Jacobian entries fold into unique ones."""
+
+    terms: list[Term]
+    offsets: np.ndarray  # first row of each term
+    m: int
+    rows: np.ndarray = None  # (nnz,) unique entries
+    cols: np.ndarray = None
+    fold: np.ndarray = None  # raw entry -> unique entry
+
+
+def _raw_entries(group: _Group, blocks_per_term: list[list]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    rows, cols, data = [], [], []
+    for off, blocks in zip(group.offsets, blocks_per_term):
+        for row0, c, J in blocks:
+            r = J.shape[0]
+            rows.append(np.repeat(off + row0 + np.arange(r), len(c)))
+            cols.append(np.tile(c, r))
+            data.append(J.ravel())
+    if not rows:
+        return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
+    return np.concatenate(rows), np.concatenate(cols), np.concatenate(data)
+
+
+class NLP:
+    """The assembled problem; evaluations at one x are cached, since IPOPT asks for f, g and their
+    derivatives at the same point in separate calls."""
+
+    def __init__(self, layout: Layout, terms: list[Term], damping: float = 0.01) -> None:
+        self.layout = layout
+        # Levenberg–Marquardt damping added to the Gauss–Newton Hessian: directions only constraints
+        # see (a redundant arm's null space, a grasp's relative pose) would otherwise have no curvature
+        self.damping = damping
+        self.n = layout.n
+        self.groups = {}
+        for kind in ("sos", "eq", "ineq"):
+            ts = [t for t in terms if t.kind == kind and t.rows > 0]
+            offsets = np.cumsum([0] + [t.rows for t in ts])
+            self.groups[kind] = _Group(ts, offsets[:-1], int(offsets[-1]))
+        self.m_eq, self.m_ineq = self.groups["eq"].m, self.groups["ineq"].m
+        self.iterations = 0
+        self._cached_x: np.ndarray | None = None
+        self._cached: dict = {}
+        self._structure(layout.x0)
+
+    # -- structure ------------------------------------------------------------------------
+    def _structure(self, x: np.ndarray) -> None:
+        ev = self._evaluate_raw(x)
+        for kind, group in self.groups.items():
+            rows, cols, _ = ev[kind][1]
+            keys = rows.astype(np.int64) * self.n + cols
+            unique, fold = np.unique(keys, return_inverse=True)
+            group.rows, group.cols, group.fold = unique // self.n, unique % self.n, fold
+        cons_rows = np.concatenate((self.groups["eq"].rows, self.groups["ineq"].rows + self.groups["eq"].m))
+        self.j_rows = cons_rows
+        self.j_cols = np.concatenate((self.groups["eq"].cols, self.groups["ineq"].cols))
+        cost = self.groups["sos"]
+        Jc = sp.csr_matrix((np.ones(len(cost.rows)), (cost.rows, cost.cols)), shape=(cost.m, self.n))
+        m = self.m_eq + self.m_ineq
+        Jg = sp.csr_matrix((np.ones(len(self.j_rows_all(True))), self.j_rows_all(False)), shape=(m, self.n))
+        H = (sp.tril(Jc.T @ Jc) + sp.tril(Jg.T @ Jg) + sp.identity(self.n)).tocoo()  # diagonal: damping
+        keys = H.row.astype(np.int64) * self.n + H.col
+        order = np.argsort(keys)
+        self._h_keys = keys[order]
+        self.h_rows, self.h_cols = H.row[order], H.col[order]
+        self._h_diag = np.searchsorted(self._h_keys, np.arange(self.n, dtype=np.int64) * (self.n + 1))
+
+    def j_rows_all(self, values: bool):
+        return self.j_rows if values else (self.j_rows, self.j_cols)
+
+    def _evaluate_raw(self, x: np.ndarray) -> dict:
+        pk = PathKinematics(self.layout, x)
+        out = {}
+        for kind, group in self.groups.items():
+            values, blocks = [], []
+            for term in group.terms:
+                v, b = term.evaluate(pk)
+                if len(v) != term.rows:
+                    raise AssertionError(f"{term!r} returned {len(v)} rows")  # pragma: no cover
+                values.append(v)
+                blocks.append(b)
+            out[kind] = (np.concatenate(values) if values else np.zeros(0), _raw_entries(group, blocks))
+        return out
+
+    def evaluate(self, x: np.ndarray) -> dict:
+        """{kind: (values (m,), Jacobian data (nnz,) on (group.rows, group.cols))} at x."""
+        if self._cached_x is not None and np.array_equal(x, self._cached_x):
+            return self._cached
+        raw = self._evaluate_raw(x)
+        out = {}
+        for kind, group in self.groups.items():
+            values, (_, _, data) = raw[kind]
+            out[kind] = (values, np.bincount(group.fold, weights=data, minlength=len(group.rows)))
+        self._cached_x, self._cached = x.copy(), out
+        return out
+
+    def cost_jacobian(self, x: np.ndarray) -> sp.csr_matrix:
+        g = self.groups["sos"]
+        return sp.csr_matrix((self.evaluate(x)["sos"][1], (g.rows, g.cols)), shape=(g.m, self.n))
+
+    # -- the IPOPT callbacks -----------------------------------------------------------
+    def objective(self, x: np.ndarray) -> float:
+        r = self.evaluate(x)["sos"][0]
+        return float(r @ r)
+
+    def gradient(self, x: np.ndarray) -> np.ndarray:
+        r = self.evaluate(x)["sos"][0]
+        return 2.0 * (self.cost_jacobian(x).T @ r)
+
+    def constraints(self, x: np.ndarray) -> np.ndarray:
+        ev = self.evaluate(x)
+        return np.concatenate((ev["eq"][0], ev["ineq"][0]))
+
+    def jacobianstructure(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.j_rows, self.j_cols
+
+    def jacobian(self, x: np.ndarray) -> np.ndarray:
+        ev = self.evaluate(x)
+        return np.concatenate((ev["eq"][1], ev["ineq"][1]))
+
+    def hessianstructure(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.h_rows, self.h_cols
+
+    def hessian(self, x: np.ndarray, lagrange: np.ndarray, obj_factor: float) -> np.ndarray:
+        """obj_factor · (2 J_rᵀJ_r + damping·I) + Σ |λ_i| J_iᵀJ_i: Gauss–Newton for the costs, and for
+        the constraints a positive curvature proxy weighted by their multipliers."""
+        Jc = self.cost_jacobian(x)
+        Jg = sp.csr_matrix((self.jacobian(x), (self.j_rows, self.j_cols)), shape=(self.m_eq + self.m_ineq, self.n))
+        Jg = sp.diags(np.sqrt(np.abs(lagrange))) @ Jg
+        H = (obj_factor * 2.0 * sp.tril(Jc.T @ Jc) + sp.tril(Jg.T @ Jg)).tocoo()
+        keys = H.row.astype(np.int64) * self.n + H.col
+        out = np.zeros(len(self._h_keys))
+        np.add.at(out, np.searchsorted(self._h_keys, keys), H.data)
+        out[self._h_diag] += obj_factor * self.damping
+        return out
+
+    def intermediate(self, alg_mod, iter_count, *args) -> bool:
+        self.iterations = int(iter_count)
+        return True
+
+    # -- reporting -----------------------------------------------------------------------
+    def violations(self, x: np.ndarray, top: int = 5) -> tuple[float, float, list[Violation]]:
+        ev = self.evaluate(x)
+        found: list[Violation] = []
+        worst = {}
+        for kind in ("eq", "ineq"):
+            group = self.groups[kind]
+            values = ev[kind][0]
+            amount = np.abs(values) if kind == "eq" else np.maximum(values, 0.0)
+            worst[kind] = float(amount.max(initial=0.0))
+            for term, off in zip(group.terms, group.offsets):
+                part = amount[off: off + term.rows] / max(term.scale, 1e-12)
+                if part.size and part.max() > 0:
+                    i = int(np.argmax(part))
+                    found.append(Violation(term.name, term.frames, int(term.slices[i]), float(part[i])))
+        found.sort(key=lambda v: -v.amount)
+        return worst["eq"], worst["ineq"], found[:top]
+
+    def __repr__(self) -> str:
+        return f"NLP({self.n} variables, {self.groups['sos'].m} cost rows, {self.m_eq} eq, {self.m_ineq} ineq)"
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    tolerance: float = 1e-3  # feasibility tolerance on |h| and max(g, 0) [m, rad, ...]
+    max_iterations: int = 150  # per attempt
+    max_seconds: float = 60.0
+    verbose: bool = False
+    # Hessian damping of successive attempts: light damping converges fastest, heavier damping is
+    # the robust fallback when the Gauss–Newton model misses the constraints' curvature
+    dampings: tuple[float, ...] = (0.01, 1.0, 10.0)
+
+
+def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions) -> tuple[np.ndarray, LevelResult]:
+    """IPOPT from x0 with increasing damping until feasible; the best attempt otherwise.
+    Infeasibility is a result (LevelResult.feasible False), not an exception."""
+    best: tuple[np.ndarray, LevelResult] | None = None
+    spent, iterations = 0.0, 0
+    for damping in options.dampings:
+        nlp.damping = damping
+        x, result = _solve_once(nlp, level, x0, options)
+        spent, iterations = spent + result.seconds, iterations + result.iterations
+        if best is None or max(result.max_eq, result.max_ineq) < max(best[1].max_eq, best[1].max_ineq):
+            best = (x, result)
+        if result.feasible:
+            break
+    x, result = best
+    return x, replace(result, seconds=spent, iterations=iterations)
+
+
+def _solve_once(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions) -> tuple[np.ndarray, LevelResult]:
+    import cyipopt
+
+    m = nlp.m_eq + nlp.m_ineq
+    cl = np.concatenate((np.zeros(nlp.m_eq), np.full(nlp.m_ineq, -np.inf)))
+    cu = np.zeros(m)
+    lb = np.where(np.isfinite(nlp.layout.lb), nlp.layout.lb, -2e19)
+    ub = np.where(np.isfinite(nlp.layout.ub), nlp.layout.ub, 2e19)
+    problem = cyipopt.Problem(n=nlp.n, m=m, problem_obj=nlp, lb=lb, ub=ub, cl=cl, cu=cu)
+    problem.add_option("print_level", 5 if options.verbose else 0)
+    problem.add_option("sb", "yes")
+    problem.add_option("tol", 1e-6)
+    problem.add_option("constr_viol_tol", options.tolerance * 0.1)
+    problem.add_option("acceptable_tol", 1e-3)
+    problem.add_option("acceptable_constr_viol_tol", options.tolerance * 0.5)
+    problem.add_option("acceptable_iter", 5)
+    problem.add_option("max_iter", options.max_iterations)
+    problem.add_option("max_cpu_time", options.max_seconds)
+    problem.add_option("mu_strategy", "adaptive")
+    problem.add_option("nlp_scaling_method", "none")
+    nlp.iterations = 0
+    start = time.perf_counter()
+    x0 = np.clip(x0, nlp.layout.lb, nlp.layout.ub)
+    x, info = problem.solve(x0)
+    seconds = time.perf_counter() - start
+    max_eq, max_ineq, worst = nlp.violations(x)
+    feasible = max_eq <= options.tolerance and max_ineq <= options.tolerance
+    status = info["status_msg"].decode() if isinstance(info["status_msg"], bytes) else str(info["status_msg"])
+    iterations = nlp.iterations
+    result = LevelResult(level, feasible, status.strip(), nlp.objective(x), max_eq, max_ineq, iterations,
+                         seconds, options.tolerance, nlp.n, tuple(worst))
+    return x, result

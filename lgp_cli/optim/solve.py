@@ -1,0 +1,141 @@
+"""A fixed skeleton through the levels pose -> sequence -> path, each warm-started from the one before.
+
+`optimize_skeleton` returns a Plan whatever happens: an infeasible level is a result (with the
+constraints that stay violated), and later levels are not attempted.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..kin.world import World
+from ..lang.vocabulary import GeoLiteral
+from .build import Problem, Settings, build_problem
+from .evaluation import PathKinematics
+from .modes import DYNAMIC_KINDS
+from .nlp import SolverOptions, solve_nlp
+from .result import LEVELS, Event, LevelResult, Plan, Trajectory
+from .skeleton import SkeletonEntry, build_skeleton
+
+
+def _segments_of(problem: Problem, frame: str) -> list:
+    return [seg for seg in problem.modes.segments if seg.frame == frame]
+
+
+def transfer(prev: Problem, x_prev: np.ndarray, new: Problem) -> np.ndarray:
+    """A start guess for `new` from the solution of `prev`: robot joints interpolated in time, object
+    blocks copied from the same mode segment (per-slice blocks from the nearest slice in time)."""
+    x = new.layout.x0.copy()
+    nr = new.layout.n_robot
+    home = new.layout.base.q0[:nr]
+    t_prev = np.concatenate(([0.0], prev.grid.times))
+    q_prev = np.vstack((home, prev.layout.robot_joints(x_prev)))
+    q_new = np.column_stack([np.interp(new.grid.times, t_prev, q_prev[:, j]) for j in range(nr)])
+    x[: new.grid.T * nr] = q_new.ravel()
+    for s in range(new.grid.T):
+        model = new.layout.trees[new.layout.tree_of[s]].model
+        for block in model.blocks:
+            if block.frame in new.layout.base.robot_frames or s * nr > len(x):
+                continue
+            cols = new.layout.block_columns(block.frame, s)
+            seg = new.modes.segment_at(block.frame, s)
+            if cols is None or seg is None or block.frame in _robot_frames(new):
+                continue
+            k = _segments_of(new, block.frame).index(seg)
+            prev_segs = _segments_of(prev, block.frame)
+            if k >= len(prev_segs):
+                continue
+            pseg = prev_segs[k]
+            if seg.kind in DYNAMIC_KINDS:
+                span = np.arange(pseg.start, pseg.end + 1)
+                ps = int(span[np.argmin(np.abs(prev.grid.times[span] - new.grid.times[s]))])
+            else:
+                ps = pseg.start
+            pcols = prev.layout.block_columns(block.frame, ps)
+            if pcols is not None and len(pcols) == len(cols):
+                x[cols] = x_prev[pcols]
+    return np.clip(x, new.layout.lb, new.layout.ub)
+
+
+def _robot_frames(problem: Problem) -> set[str]:
+    nr = problem.layout.n_robot
+    return {b.frame for b in problem.layout.base.blocks if b.start < nr}
+
+
+def trajectory_of(world: World, problem: Problem, x: np.ndarray) -> Trajectory:
+    """Slice 0 is the start configuration (time 0); slice s + 1 is decision slice s."""
+    pk = PathKinematics(problem.layout, x)
+    layout, grid = problem.layout, problem.grid
+    nr = layout.n_robot
+    names = tuple(label for b in layout.base.blocks if b.start < nr for label in b.labels)
+    joints = np.vstack((layout.base.q0[:nr], layout.robot_joints(x)))
+    robot_links = world.model.robot_frames
+    movable = [f.name for f in world.scene.frames.values()
+               if f.shape is not None and f.name not in robot_links and not _on_robot(world, f.name)]
+    objects = {}
+    from ..kin.so3 import matrix_to_quat
+
+    for name in movable:
+        pos = np.array([pk.pos(name, s) for s in range(-1, grid.T)])
+        quat = matrix_to_quat(np.array([pk.rot(name, s) for s in range(-1, grid.T)]))
+        objects[name] = np.hstack((pos, quat))
+    from .result import ModeSegment
+
+    modes = tuple(ModeSegment(m.frame, m.kind, m.parent, m.start + 1, m.end + 1) for m in problem.modes.segments)
+    return Trajectory(np.concatenate(([0.0], grid.times)), names, joints, objects, modes, (),
+                      tuple(k + 1 for k in grid.keyframes))
+
+
+def _on_robot(world: World, frame: str) -> bool:
+    f = world.scene.frames[frame]
+    while f.parent is not None:
+        if f.parent in world.model.robot_frames:
+            return True
+        f = world.scene.frames[f.parent]
+    return False
+
+
+def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
+                      geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str] = LEVELS,
+                      settings: Settings | None = None, options: SolverOptions | None = None) -> Plan:
+    """Optimize the skeleton whose decision k added the literals geometry[k-1], level by level."""
+    settings = settings or Settings()
+    options = options or SolverOptions()
+    entries: list[SkeletonEntry] = build_skeleton(geometry)
+    names = [a.strip("()").split()[0] for a in actions]
+    plan = Plan(scene_path, domain_path, tuple(actions),
+                tuple((e.symbol, e.frames, e.start, e.end) for e in entries), settings=settings.as_dict())
+    prev: tuple[Problem, np.ndarray] | None = None
+    start = time.perf_counter()
+    for level in levels:
+        t0 = time.perf_counter()
+        problem = build_problem(world, entries, names, level, settings)
+        if prev is not None:
+            problem.layout.x0 = transfer(prev[0], prev[1], problem)
+        x, result = solve_nlp(problem.nlp, level, problem.layout.x0, options)
+        plan.timings[level] = time.perf_counter() - t0
+        plan.levels.append(result)
+        plan.trajectory = _with_events(trajectory_of(world, problem, x), entries, problem)
+        prev = (problem, x)
+        if not result.feasible:
+            break
+    plan.timings["total"] = time.perf_counter() - start
+    return plan
+
+
+def _with_events(traj: Trajectory, entries: list[SkeletonEntry], problem: Problem) -> Trajectory:
+    from ..lang.vocabulary import GeoKind
+
+    events = tuple(Event(e.symbol, e.frames, problem.grid.slice_of(e.start) + 1, e.action) for e in entries
+                   if e.kind is GeoKind.KEYFRAME and problem.grid.slice_of(e.start) >= 0)
+    traj.events = events
+    return traj
+
+
+def level_row(result: LevelResult) -> str:
+    verdict = "feasible" if result.feasible else "INFEASIBLE"
+    return (f"{result.level:<9} {verdict:<10} cost {result.cost:10.4g}  eq {result.max_eq:8.2e}  "
+            f"ineq {result.max_ineq:8.2e}  {result.iterations:4d} it  {result.seconds:6.2f} s")
