@@ -1,0 +1,47 @@
+"""Hits (`impulse A B` at slice s): momentum of the two frames is conserved and B is pushed along the
+contact normal.
+
+Velocities per frame: v⁻ = (p_s - p_{s-1})/h1, v⁺ = (p_{s+1} - p_s)/h2. Momentum violation
+|m_A Δv_A + m_B Δv_B| [kg·m/s] with the scene's masses (`mass=`, default 1 kg). Direction violation
+[m/s]: the part of Δv_B off the signed-distance normal n from A to B at slice s, |Δv_B × n|, or all of
+|Δv_B| when it points against n.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+from ..context import Context
+from ..geometry import distance_geometry, frame_distance
+from ..report import Finding, Unchecked
+
+
+def check_impulse(ctx: Context) -> Iterator[Finding | Unchecked]:
+    t, T = ctx.times, ctx.plan.slices
+    for ev in ctx.events("impulse"):
+        a, b = ev.frames
+        s = ev.slice
+        if not 1 <= s <= T - 2:
+            yield Unchecked(f"impulse {a} {b} at slice {s}: needs a slice before and after it")
+            continue
+        dv = {}
+        for f in (a, b):
+            p = ctx.slices.frame(f)[0]
+            dv[f] = (p[s + 1] - p[s]) / (t[s + 1] - t[s]) - (p[s] - p[s - 1]) / (t[s] - t[s - 1])  # (3,) [m/s]
+        ma, mb = ctx.mass(a), ctx.mass(b)
+        residual = ma * dv[a] + mb * dv[b]
+        yield Finding("impulse momentum", float(np.linalg.norm(residual)), (a, b), s, float(t[s]),
+                      detail=f"m_A Δv_A + m_B Δv_B with m = {ma:g}, {mb:g} kg: "
+                             f"{np.array2string(residual, precision=3)} kg·m/s")
+        (ga, _), (gb, _) = distance_geometry(ctx.world, a), distance_geometry(ctx.world, b)
+        hit = frame_distance(ga, gb, (ctx.slices.pos[s, ctx.slices.index(a)], ctx.slices.rot[s, ctx.slices.index(a)]),
+                             (ctx.slices.pos[s, ctx.slices.index(b)], ctx.slices.rot[s, ctx.slices.index(b)]))
+        n = np.asarray(hit.normal, dtype=float)
+        n = n / max(float(np.linalg.norm(n)), 1e-300)
+        along = float(dv[b] @ n)
+        off = float(np.linalg.norm(np.cross(dv[b], n))) if along >= 0 else float(np.linalg.norm(dv[b]))
+        yield Finding("impulse direction", off, (a, b), s, float(t[s]),
+                      detail=f"|Δv_B| {np.linalg.norm(dv[b]):.3g} m/s, {along:.3g} m/s along the normal "
+                             f"(distance {hit.distance:.3g} m)")
