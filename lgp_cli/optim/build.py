@@ -143,6 +143,8 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
     if layout.quat_blocks:
         terms.append(QuatNorm("quaternion norm", "sos", (), tuple(0 for _ in layout.quat_blocks), scale=1.0,
                               blocks_x=layout.quat_blocks))
+    no_jumps = _no_jumps(modes, grid)
+    pinned = {(t.frames[0], t.s) for t in no_jumps}  # object poses a NoJump already fixes
     touches: dict[tuple[str, str, int], Distance] = {}
     for e in entries:
         s = grid.slice_of(e.start)
@@ -168,11 +170,12 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
         elif e.symbol == "onSurface":
             t, b = e.frames
             last = T - 1 if e.end == OPEN else grid.slice_of(e.end)
-            slices = tuple(k for k in range(s, last + 1) for _ in range(3))
+            first = s + 1 if (b, s) in pinned else s  # rows there would repeat the NoJump's
+            slices = tuple(k for k in range(first, last + 1) for _ in range(3))
             terms.append(OnSurface("onSurface", "eq", e.frames, slices, height=world.resting_height(t, b)))
     if grid.order == 2:
         terms.extend(_physics(world, entries, grid, modes, touches, settings))
-    terms.extend(_no_jumps(modes, grid))
+    terms.extend(no_jumps)
     terms.extend(_collisions(world, layout, modes, entries, grid, settings, level))
     return Problem(grid, modes, layout, terms, NLP(layout, terms))
 
@@ -192,7 +195,7 @@ def _no_jumps(modes: ModePlan, grid: TimeGrid) -> list[Term]:
         prev = before.kind if before is not None else "initial"
         if prev in DYNAMIC_KINDS or (seg.kind in DYNAMIC_KINDS and prev == "stable"):
             continue
-        out.append(NoJump("no jump", "eq", (seg.frame,), (seg.start,) * 12, s=seg.start))
+        out.append(NoJump("no jump", "eq", (seg.frame,), (seg.start,) * 6, s=seg.start))
     return out
 
 

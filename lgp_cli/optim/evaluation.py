@@ -71,6 +71,20 @@ class PathKinematics:
         dx, dy, dz = point - self.pos(frame, s)
         return Jp - np.array([[0.0, -dz, dy], [dz, 0.0, -dx], [-dy, dx, 0.0]]) @ Jw
 
+    def before_switch(self, s: int) -> tuple[Kinematics, np.ndarray]:
+        """Kinematics of the world just before a switch at slice s (slice s − 1's tree with slice s's
+        robot configuration) and its x-columns; for s = 0 the start configuration (no columns)."""
+        key = ("before", s)
+        hit = self._cache.get(key)
+        if hit is None:
+            if s == 0:
+                hit = (self.home, np.zeros(0, dtype=int))
+            else:
+                model, cols = self.layout.before_switch(s)
+                hit = (forward(model, self.x[cols]), cols)
+            self._cache[key] = hit
+        return hit
+
     def columns(self, s: int) -> np.ndarray:
         return self.layout.slice_columns(s)
 

@@ -29,6 +29,17 @@ def _vee(M: np.ndarray) -> np.ndarray:
     return 0.5 * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]])
 
 
+def rotation_error(Ra: np.ndarray, Rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """r = sin(θ/2)·axis of the rotation from a to b (in a's frame; zero only when they agree) and
+    D (3, 3) with dr = D (ω_b − ω_a) for world angular velocities ω. From the relative quaternion
+    q = (w, v) with w >= 0: dv = ½ (w I − [v]×) Raᵀ (ω_b − ω_a)."""
+    from ..kin.so3 import matrix_to_quat
+
+    w, *v = matrix_to_quat(Ra.T @ Rb).reshape(4)
+    v = np.asarray(v)
+    return v, 0.5 * (w * np.eye(3) - _skew(v)) @ Ra.T
+
+
 def rotation_gap(Ra: np.ndarray, Rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """r = vee(skew(Raᵀ Rb)) (≈ the rotation vector from a to b, in a's frame) and D (3, 3) with
     dr = D (ω_b − ω_a) for world angular velocities ω: D = ½ (tr(M) I − M) Raᵀ, M = Raᵀ Rb."""
@@ -202,31 +213,27 @@ class OnSurface(Term):
         return self.scale * np.array(values), blocks
 
 
-def rotation_columns_jacobian(R: np.ndarray, Jw: np.ndarray) -> np.ndarray:
-    """(9, n): d [c0; c1; c2] / dx for the columns c_i of R rotating with world angular velocity Jw ẋ
-    (dc = ω × c = −[c]× ω)."""
-    return np.vstack([-_skew(R[:, i]) @ Jw for i in range(3)])
-
-
 @dataclass(repr=False)
 class NoJump(Term):
-    """An object does not teleport at a switch: its world pose at slice s equals that at s − 1
-    (3 position rows [m], 9 rows comparing the rotation matrices' columns)."""
+    """An object does not move at the instant of a switch at slice s: its world pose in the new mode
+    equals its pose in the old mode at the same robot configuration (3 position rows [m], 3 rotation
+    rows sin(θ/2)·axis). With one slice per phase this is what lets a pushed object be handed over
+    where the push left it."""
 
     s: int = 0
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         (f,) = self.frames
         s = self.s
-        dp = pk.pos(f, s) - pk.pos(f, s - 1)
-        dR = (pk.rot(f, s) - pk.rot(f, s - 1)).T.ravel()  # columns stacked
-        blocks = []
-        for k, sign in ((s, 1.0), (s - 1, -1.0)):
-            Jp, Jw = pk.jpos(f, k), pk.jang(f, k)
-            if Jp is not None:
-                Jr = rotation_columns_jacobian(pk.rot(f, k), Jw)
-                blocks.append((0, pk.columns(k), self.scale * sign * np.vstack((Jp, Jr))))
-        return self.scale * np.concatenate((dp, dR)), blocks
+        old, old_cols = pk.before_switch(s)
+        p_old, R_old = old.position(f)[0], old.rotation(f)[0]
+        dp = pk.pos(f, s) - p_old
+        dr, D = rotation_error(R_old, pk.rot(f, s))
+        blocks = [(0, pk.columns(s), self.scale * np.vstack((pk.jpos(f, s), D @ pk.jang(f, s))))]
+        if len(old_cols):
+            Jp, Jw = old.jacobian_pos(f)[0], old.jacobian_ang(f)[0]
+            blocks.append((0, old_cols, -self.scale * np.vstack((Jp, D @ Jw))))
+        return self.scale * np.concatenate((dp, dr)), blocks
 
 
 def _second_difference(times: np.ndarray, t: int) -> tuple[float, float, float, float, float]:

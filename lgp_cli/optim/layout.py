@@ -44,6 +44,14 @@ class Layout:
         j = self.tree_of[s]
         return self.index[j][s - self.trees[j].first]
 
+    def before_switch(self, s: int) -> tuple[KinModel, np.ndarray]:
+        """The tree of slice s − 1 with slice s's robot joints: the world just before a switch at s.
+        Returns the model and its configuration's x-indices (n,)."""
+        j = self.tree_of[s - 1]
+        cols = self.index[j][s - 1 - self.trees[j].first].copy()
+        cols[: self.n_robot] = np.arange(s * self.n_robot, (s + 1) * self.n_robot)
+        return self.trees[j].model, cols
+
     def block_columns(self, frame: str, s: int) -> np.ndarray | None:
         """x-indices of the joint block on `frame` at slice s, or None if it has none there."""
         j = self.tree_of[s]

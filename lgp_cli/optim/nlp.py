@@ -189,24 +189,29 @@ class SolverOptions:
     max_iterations: int = 150  # per attempt
     max_seconds: float = 60.0
     verbose: bool = False
-    # Hessian damping of successive attempts: light damping converges fastest, heavier damping is
-    # the robust fallback when the Gauss–Newton model misses the constraints' curvature
-    dampings: tuple[float, ...] = (0.01, 1.0, 10.0)
+    dampings: tuple[float, ...] = (1.0,)  # Levenberg–Marquardt damping of the IPOPT polish's Hessian
+    polish: bool = True  # refine the augmented-Lagrangian solution with IPOPT
 
 
 def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions) -> tuple[np.ndarray, LevelResult]:
-    """IPOPT from x0 with increasing damping until feasible; the best attempt otherwise.
-    Infeasibility is a result (LevelResult.feasible False), not an exception."""
-    best: tuple[np.ndarray, LevelResult] | None = None
-    spent, iterations = 0.0, 0
-    for damping in options.dampings:
-        nlp.damping = damping
-        x, result = _solve_once(nlp, level, x0, options)
-        spent, iterations = spent + result.seconds, iterations + result.iterations
-        if best is None or max(result.max_eq, result.max_ineq) < max(best[1].max_eq, best[1].max_ineq):
-            best = (x, result)
-        if result.feasible:
-            break
+    """Augmented-Lagrangian Gauss–Newton from x0 (robust), then an IPOPT polish kept only when it
+    stays feasible and lowers the cost. Infeasibility is a result (LevelResult.feasible False)."""
+    from .aula import AulaOptions, solve_aula
+
+    first = solve_aula(nlp, x0, AulaOptions(tolerance=options.tolerance * 0.1, max_seconds=options.max_seconds))
+    max_eq, max_ineq, worst = nlp.violations(first.x)
+    feasible = max_eq <= options.tolerance and max_ineq <= options.tolerance
+    status = "augmented Lagrangian: " + ("converged" if feasible else "constraints remain violated")
+    best = (first.x, LevelResult(level, feasible, status, nlp.objective(first.x), max_eq, max_ineq,
+                                 first.iterations, first.seconds, options.tolerance, nlp.n, tuple(worst)))
+    if feasible and options.polish:
+        nlp.damping = options.dampings[0]
+        x, polished = _solve_once(nlp, level, first.x, options)
+        if polished.feasible and polished.cost <= best[1].cost:
+            best = (x, replace(polished, status="augmented Lagrangian, then IPOPT: " + polished.status))
+        spent, iterations = first.seconds + polished.seconds, first.iterations + polished.iterations
+    else:
+        spent, iterations = first.seconds, first.iterations
     x, result = best
     return x, replace(result, seconds=spent, iterations=iterations)
 

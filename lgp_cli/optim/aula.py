@@ -1,0 +1,116 @@
+"""An augmented-Lagrangian Gauss–Newton solver for the same NLP: the robust first stage.
+
+Keyframe problems couple nonlinear equalities (an object must not jump at a switch, a tool must
+touch the ball) whose curvature a Gauss–Newton model ignores; an interior-point method on that model
+takes overlong steps and cycles. The reference system's remedy works well here: fold the constraints
+into a sum of squares (μ (h + λ/2μ)² for equalities, the same for active inequalities), minimise it by
+Levenberg–Marquardt steps no longer than `max_step`, then update λ and grow μ. IPOPT then polishes.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .nlp import NLP
+
+
+@dataclass(frozen=True)
+class AulaOptions:
+    tolerance: float = 1e-3  # target on max |h| and max(g, 0)
+    mu: float = 10.0  # initial penalty
+    mu_growth: float = 2.0
+    mu_max: float = 1e6
+    outer: int = 25
+    inner: int = 40
+    max_step: float = 0.2  # [rad, m] largest step (infinity norm), as the reference uses
+    step_tolerance: float = 1e-5
+    max_seconds: float = 30.0
+
+
+@dataclass
+class AulaResult:
+    x: np.ndarray
+    iterations: int  # inner (Gauss–Newton) steps
+    max_eq: float
+    max_ineq: float
+    seconds: float
+
+
+def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: float
+             ) -> tuple[np.ndarray, sp.csr_matrix, float]:
+    """The augmented Lagrangian as one residual vector (r, its Jacobian) and its value."""
+    ev = nlp.evaluate(x)
+    r_c, d_c = ev["sos"]
+    h, d_h = ev["eq"]
+    g, d_g = ev["ineq"]
+    gc, gh, gg = nlp.groups["sos"], nlp.groups["eq"], nlp.groups["ineq"]
+    sq = np.sqrt(mu)
+    active = (g > 0) | (lam_g > 0)
+    r_h = sq * (h + lam_h / (2 * mu))
+    r_g = np.where(active, sq * (g + lam_g / (2 * mu)), 0.0)
+    w_g = np.where(active, sq, 0.0)
+    rows = np.concatenate((gc.rows, gh.rows + gc.m, gg.rows + gc.m + gh.m))
+    cols = np.concatenate((gc.cols, gh.cols, gg.cols))
+    data = np.concatenate((d_c, sq * d_h, w_g[gg.rows] * d_g))
+    J = sp.csr_matrix((data, (rows, cols)), shape=(gc.m + gh.m + gg.m, nlp.n))
+    r = np.concatenate((r_c, r_h, r_g))
+    constant = -np.sum(lam_h ** 2) / (4 * mu) - np.sum(np.where(active, lam_g ** 2, 0.0)) / (4 * mu)
+    return r, J, float(r @ r + constant)
+
+
+def _value(nlp: NLP, x: np.ndarray, lam_h, lam_g, mu) -> float:
+    return _stacked(nlp, x, lam_h, lam_g, mu)[2]
+
+
+def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions()) -> AulaResult:
+    start = time.perf_counter()
+    lb, ub = nlp.layout.lb, nlp.layout.ub
+    x = np.clip(x0.astype(float).copy(), lb, ub)
+    lam_h, lam_g = np.zeros(nlp.m_eq), np.zeros(nlp.m_ineq)
+    mu = options.mu
+    steps = 0
+    damping = 1e-2
+    max_eq = max_ineq = np.inf
+    for _ in range(options.outer):
+        for _ in range(options.inner):
+            r, J, f = _stacked(nlp, x, lam_h, lam_g, mu)
+            grad = J.T @ r
+            JtJ = (J.T @ J).tocsc()
+            accepted = False
+            for _ in range(12):  # Levenberg–Marquardt: grow the damping until the step decreases f
+                A = JtJ + sp.identity(nlp.n, format="csc") * damping
+                delta = -spla.spsolve(A, grad)
+                big = np.max(np.abs(delta), initial=0.0)
+                if big > options.max_step:
+                    delta *= options.max_step / big
+                x_new = np.clip(x + delta, lb, ub)
+                f_new = _value(nlp, x_new, lam_h, lam_g, mu)
+                if f_new <= f - 1e-4 * abs(float(grad @ (x_new - x))) or f_new <= f:
+                    accepted = True
+                    damping = max(damping / 3.0, 1e-6)
+                    break
+                damping *= 10.0
+            steps += 1
+            if not accepted:
+                break
+            moved = np.max(np.abs(x_new - x), initial=0.0)
+            x = x_new
+            if moved < options.step_tolerance or time.perf_counter() - start > options.max_seconds:
+                break
+        ev = nlp.evaluate(x)
+        h, g = ev["eq"][0], ev["ineq"][0]
+        max_eq = float(np.max(np.abs(h), initial=0.0))
+        max_ineq = float(np.max(np.maximum(g, 0.0), initial=0.0))
+        if max_eq <= options.tolerance and max_ineq <= options.tolerance:
+            break
+        if time.perf_counter() - start > options.max_seconds:
+            break
+        lam_h = lam_h + 2 * mu * h
+        lam_g = np.maximum(0.0, lam_g + 2 * mu * g)
+        mu = min(mu * options.mu_growth, options.mu_max)
+    return AulaResult(x, steps, max_eq, max_ineq, time.perf_counter() - start)
