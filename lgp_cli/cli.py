@@ -17,8 +17,10 @@ from .lang.domain import Domain, load_domain
 from .lang.scene import Scene, load_scene
 from .logic.problem import Problem, make_problem
 from .logic.skeletons import ExpansionStats, enumerate_skeletons
+from .optim.result import LEVELS
 
 EXIT_BAD_INPUT = 2
+EXIT_NO_PLAN = 3
 
 
 def _fail(error: LgpError) -> None:
@@ -114,6 +116,80 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
     more = " (limit reached)" if limit is not None and len(found) >= limit else ""
     click.echo(f"# {len(found)} skeletons{more} of depth <= {depth} in {seconds:.3f} s "
                f"({stats.expanded} nodes expanded, {stats.generated} generated)", err=False)
+
+
+@main.command()
+@click.argument("scene", type=_existing)
+@click.argument("domain", type=_existing)
+@click.option("--skeleton", "-s", "skeleton_text", required=True, metavar="ACTIONS",
+              help='The actions to optimize, e.g. "(grasp baxterR stick) (push stickTip redBall table1)".')
+@click.option("--output", "-o", "outdir", type=click.Path(file_okay=False), default=None,
+              help="Folder for plan.json, plan.txt and replay.html [default: lgp-out/SCENE-NAME].")
+@click.option("--level", type=click.Choice(LEVELS), default="path", show_default=True,
+              help="The highest level to compute (pose, then sequence, then path).")
+@click.option("--collisions", type=click.Choice(["auto", "off", "penalty", "hard"]), default="auto",
+              show_default=True, help="auto: a penalty at the sequence level, hard inequalities on the path.")
+@click.option("--steps", type=click.IntRange(2, 100), default=10, show_default=True, help="Path slices per action.")
+@click.option("--duration", "durations", multiple=True, metavar="ACTION=SECONDS",
+              help="Phase duration of an action (repeatable), e.g. --duration throw=0.5.")
+@click.option("--friction", type=click.FloatRange(min=0), default=0.0, show_default=True,
+              help="Coulomb friction coefficient of sliding objects.")
+@click.option("--tolerance", type=click.FloatRange(min=0, min_open=True), default=1e-3, show_default=True,
+              help="Feasibility tolerance on every constraint [m, rad, ...].")
+@click.option("--max-seconds", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
+              help="Time limit per level.")
+def solve(scene: str, domain: str, skeleton_text: str, outdir: str | None, level: str, collisions: str, steps: int,
+          durations: tuple[str, ...], friction: float, tolerance: float, max_seconds: float) -> None:
+    """Optimize a given skeleton into a robot trajectory, level by level; write plan.json, plan.txt and
+    replay.html. Exit status 0 when the last level is feasible, 3 when it is not."""
+    from pathlib import Path
+
+    from .kin.memory import keep_freed_memory
+    from .kin.world import World
+    from .logic.walk import StepError, follow, parse_decisions
+    from .optim.build import Settings
+    from .optim.nlp import SolverOptions
+    from .optim.solve import level_row, optimize_skeleton
+    from .output.write import write_plan
+
+    keep_freed_memory()
+    problem = _load(scene, domain)
+    table = {}
+    for item in durations:
+        name, sep, text = item.partition("=")
+        try:
+            table[name.strip()] = float(text)
+        except ValueError:
+            sep = ""
+        if not sep or not name.strip() or table.get(name.strip(), 0) <= 0:
+            raise click.BadParameter(f"'{item}': expected ACTION=SECONDS, e.g. throw=0.5", param_hint="--duration")
+    try:
+        steps_taken = follow(problem.logic, problem.start, parse_decisions(skeleton_text))
+        if isinstance(steps_taken, StepError):
+            raise LgpError(str(steps_taken))
+        world = World(problem.scene)
+    except LgpError as exc:
+        _fail(exc)
+    levels = LEVELS[: LEVELS.index(level) + 1]
+    settings = Settings(steps=steps, collisions=collisions, friction=friction, durations=table)
+    plan = optimize_skeleton(world, scene, domain, [str(s.decision) for s in steps_taken],
+                             [s.geometry for s in steps_taken], levels=levels, settings=settings,
+                             options=SolverOptions(tolerance=tolerance, max_seconds=max_seconds))
+    for result in plan.levels:
+        click.echo(level_row(result))
+        if not result.feasible:
+            for violation in result.violations:
+                click.echo(f"    violated: {violation}")
+    target = Path(outdir) if outdir else Path("lgp-out") / Path(scene).stem
+    try:
+        written = write_plan(plan, target, problem.scene)
+    except OSError as exc:
+        _fail(LgpError(f"cannot write {target}: {exc.strerror or exc}"))
+    click.echo(f"wrote {', '.join(str(p) for p in written)}")
+    if not (plan.feasible and plan.levels[-1].level == level):
+        last = plan.levels[-1]
+        click.echo(f"no feasible plan: the skeleton is infeasible at the {last.level} level", err=True)
+        sys.exit(EXIT_NO_PLAN)
 
 
 @main.command()

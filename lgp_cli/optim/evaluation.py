@@ -7,6 +7,8 @@ x-columns they belong to, so features never see the per-tree layouts.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from ..kin.fk import Kinematics, forward
@@ -84,6 +86,20 @@ class PathKinematics:
                 hit = (forward(model, self.x[cols]), cols)
             self._cache[key] = hit
         return hit
+
+    def tree_slices(self, slices: Sequence[int]) -> list[tuple[int, np.ndarray, np.ndarray]]:
+        """Decision slices grouped by tree: (tree j, positions in `slices` (k,), rows in the tree (k,))."""
+        s = np.asarray(slices)
+        trees = self.layout.tree_of[s]
+        out = []
+        for j in np.unique(trees):
+            where = np.nonzero(trees == j)[0]
+            out.append((int(j), where, s[where] - self.layout.trees[j].first))
+        return out
+
+    def tree_array(self, what: str, frame: str | int, j: int) -> np.ndarray:
+        """All slices of tree j at once: "pos" (S_j, 3), "rot" (S_j, 3, 3), "jpos"/"jang" (S_j, 3, n_j)."""
+        return self._per_tree(what, frame, j)
 
     def columns(self, s: int) -> np.ndarray:
         return self.layout.slice_columns(s)

@@ -24,6 +24,12 @@ def _skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
+def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a × b for (k, 3) arrays (np.cross is slow on small arrays)."""
+    return np.stack((a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1], a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                     a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]), axis=1)
+
+
 def _vee(M: np.ndarray) -> np.ndarray:
     """The rotation vector of a near-identity rotation matrix (small-angle log map)."""
     return 0.5 * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]])
@@ -178,16 +184,30 @@ class Distance(Term):
     last_normals: dict = field(default_factory=dict)  # slice -> a-to-b unit normal at the last evaluation
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        """One coal query per slice; the Jacobians n·(J_b(p_b) − J_a(p_a)) batched per mode tree, using
+        nᵀ[d]×J_ω = (n × d)ᵀ J_ω for witness points at offset d from their frames."""
         a, b = self.frames
-        values, blocks = [], []
-        for i, s in enumerate(self.slices):
-            hit = self.query(*pk.rot_and_pos(a, s), *pk.rot_and_pos(b, s))
-            self.last_normals[s] = hit.normal
-            J = hit.normal @ (pk.jpoint(b, s, hit.point_b) - pk.jpoint(a, s, hit.point_a))
-            sign = -1.0 if self.as_margin else 1.0
-            values.append(sign * (hit.distance - self.target))
-            blocks.append((i, pk.columns(s), self.scale * sign * J[None]))
-        return self.scale * np.array(values), blocks
+        k = len(self.slices)
+        dist, pa, pb, normal = np.empty(k), np.empty((k, 3)), np.empty((k, 3)), np.empty((k, 3))
+        sign = -1.0 if self.as_margin else 1.0
+        rows: list = [None] * k
+        query = self.query
+        for j, where, r in pk.tree_slices(self.slices):
+            Ra, Rb = pk.tree_array("rot", a, j)[r], pk.tree_array("rot", b, j)[r]
+            Pa, Pb = pk.tree_array("pos", a, j)[r], pk.tree_array("pos", b, j)[r]
+            for i, w in enumerate(where):
+                hit = query(Ra[i], Pa[i], Rb[i], Pb[i])
+                dist[w], pa[w], pb[w], normal[w] = hit.distance, hit.point_a, hit.point_b, hit.normal
+                self.last_normals[self.slices[w]] = hit.normal
+            n = normal[where]
+            J = (np.einsum("ki,kin->kn", n, pk.tree_array("jpos", b, j)[r] - pk.tree_array("jpos", a, j)[r])
+                 - np.einsum("ki,kin->kn", _cross_rows(n, pb[where] - Pb), pk.tree_array("jang", b, j)[r])
+                 + np.einsum("ki,kin->kn", _cross_rows(n, pa[where] - Pa), pk.tree_array("jang", a, j)[r]))
+            J *= self.scale * sign
+            cols = pk.layout.index[j][r]
+            for i, w in enumerate(where):
+                rows[w] = (int(w), cols[i], J[i][None])
+        return self.scale * sign * (dist - self.target), rows
 
 
 @dataclass(repr=False)

@@ -39,11 +39,12 @@ VIEWER_JS = Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
 
 @dataclass
 class ScenePage:
-    """What the page shows: commands (msgpack bytes), per-frame hover info and the legend rows."""
+    """What the page shows: commands (msgpack bytes), per-frame hover info, meshcat paths and the legend rows."""
 
     title: str
     commands: list[bytes] = field(default_factory=list)
     info: dict[str, str] = field(default_factory=dict)
+    paths: dict[str, MeshcatPath] = field(default_factory=dict)  # drawn frame -> its meshcat path (for replays)
     legend: list[tuple[str, str, str]] = field(default_factory=list)  # (frame, tags, css colour)
     camera: tuple[tuple[float, float, float], tuple[float, float, float]] = ((3.0, -2.0, 2.2), (0.3, 0.0, 0.8))
 
@@ -109,6 +110,7 @@ def build_page(scene: Scene, model: KinModel, kin: Kinematics | None = None, mes
             continue
         page.commands.append(_command(SetTransform(_matrix(R[k], p[k]), path)))
         page.info[frame.name] = _describe(frame, model.link_name(frame.name))
+        page.paths[frame.name] = path
         if group != "collision":
             lo, hi = np.minimum(lo, p[k]), np.maximum(hi, p[k])
     page.commands.append(_command(SetProperty("visible", False, MeshcatPath(("lgp", "collision")))))
@@ -165,23 +167,29 @@ _SCRIPT = """
 """
 
 
-def render_page(page: ScenePage) -> str:
-    """The HTML document (viewer script and scene inline; no network access needed)."""
+def render_page(page: ScenePage, *, heading: str = "lgp show", style: str = "", overlay: str = "",
+                script: str = "") -> str:
+    """The HTML document (viewer script and scene inline; no network access needed).
+
+    A plan replay adds its own CSS (`style`), HTML panel (`overlay`) and JS (`script`, run after the
+    scene's commands, with `viewer` loaded).
+    """
     rows = "".join(f'<div><span class="sw" style="background:{html.escape(c)}"></span>{html.escape(n)} '
                    f'<small>{{{html.escape(t)}}}</small></div>' for n, t, c in page.legend)
     commands = json.dumps([base64.b64encode(c).decode("ascii") for c in page.commands])
     return "\n".join([
         "<!DOCTYPE html>", "<html>", "<head>", '<meta charset="utf-8">',
-        f"<title>lgp show {html.escape(page.title)}</title>", f"<style>{_STYLE}</style>", "</head>", "<body>",
+        f"<title>{html.escape(heading)} {html.escape(page.title)}</title>", f"<style>{_STYLE}{style}</style>",
+        "</head>", "<body>",
         '<div id="meshcat-pane"></div>',
         f'<div id="lgp-legend"><h1>{html.escape(Path(page.title).name)}</h1>{rows}'
         "<div><small>hover a shape for its frame; Scene panel (top right): every frame, collision shapes"
         "</small></div></div>",
-        '<div id="lgp-tip"></div>',
+        '<div id="lgp-tip"></div>', overlay,
         f"<script>{VIEWER_JS.read_text()}</script>",
         '<script>var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));</script>',
         f"<script>const LGP_COMMANDS = {commands};\nconst LGP_INFO = {json.dumps(page.info)};\n"
-        f"const LGP_CAMERA = {json.dumps(page.camera)};\n{_SCRIPT}</script>",
+        f"const LGP_CAMERA = {json.dumps(page.camera)};\n{_SCRIPT}\n{script}</script>",
         "</body>", "</html>", ""])
 
 
