@@ -66,6 +66,8 @@ class Problem:
     layout: Layout
     terms: list[Term]
     nlp: NLP
+    watched: frozenset = frozenset()  # collision pairs the NLP constrains
+    entries: list = field(default_factory=list)
 
     def __repr__(self) -> str:
         return f"Problem({self.grid!r}, {self.nlp!r})"
@@ -100,9 +102,9 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
 
 
 def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[frozenset]], x: np.ndarray,
-                      prune: float | None) -> dict[tuple[str, str], list[int]]:
+                      prune: float | None, keep: frozenset = frozenset()) -> dict[tuple[str, str], list[int]]:
     """Collision pairs to watch and the slices to watch them at: not intended there, and (with `prune`)
-    within `prune` metres at some slice of x."""
+    within `prune` metres at that slice of x, or listed in `keep`."""
     pk = PathKinematics(layout, x)
     out: dict[tuple[str, str], list[int]] = {}
     queries: dict[tuple[str, str], DistanceQuery] = {}
@@ -113,7 +115,7 @@ def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[froz
             key = (a.frame, b.frame)
             if frozenset(key) in intended[s] or (a.frame in static and b.frame in static):
                 continue
-            if prune is not None:
+            if prune is not None and key not in keep:
                 q = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
                 if q(*pk.rot_and_pos(a.frame, s), *pk.rot_and_pos(b.frame, s)).distance > prune:
                     continue
@@ -123,7 +125,7 @@ def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[froz
 
 def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str], level: str,
                   settings: Settings, x_init: np.ndarray | None = None,
-                  grid: TimeGrid | None = None) -> Problem:
+                  grid: TimeGrid | None = None, keep_pairs: frozenset = frozenset()) -> Problem:
     """The NLP of one level. `actions` are the action names (for durations); `x_init` a start guess."""
     from .timing import durations_for
 
@@ -176,8 +178,24 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
     if grid.order == 2:
         terms.extend(_physics(world, entries, grid, modes, touches, settings))
     terms.extend(no_jumps)
-    terms.extend(_collisions(world, layout, modes, entries, grid, settings, level))
-    return Problem(grid, modes, layout, terms, NLP(layout, terms))
+    collision_terms = _collisions(world, layout, modes, entries, grid, settings, level, keep_pairs)
+    terms.extend(collision_terms)
+    problem = Problem(grid, modes, layout, terms, NLP(layout, terms))
+    problem.watched = frozenset(t.frames for t in collision_terms)
+    problem.entries = entries
+    return problem
+
+
+def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: Settings, level: str) -> frozenset:
+    """Pairs closer than the hard margin somewhere in solution x that the problem did not watch."""
+    mode = settings.collisions
+    if mode == "auto":
+        mode = "hard" if level == "path" else "off"
+    if mode != "hard":
+        return frozenset()
+    intended = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
+    near = _pairs_for_slices(world, problem.layout, intended, x, HARD_MARGIN * 0.5)
+    return frozenset(near) - problem.watched
 
 
 def _distance(world: World, frames: tuple[str, ...], slices: tuple[int, ...], name: str) -> Distance:
@@ -233,14 +251,14 @@ def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: 
 
 
 def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry], grid: TimeGrid,
-                settings: Settings, level: str) -> list[Term]:
+                settings: Settings, level: str, keep: frozenset = frozenset()) -> list[Term]:
     mode = settings.collisions
     if mode == "auto":
         mode = "hard" if level == "path" else "penalty" if level == "sequence" else "off"
     if mode == "off":
         return []
     intended = _intended(world, layout, modes, entries, grid)
-    watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE)
+    watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE, keep)
     out: list[Term] = []
     for (a, b), slices in watch.items():
         qa, qb = world.shape(a), world.shape(b)

@@ -46,13 +46,6 @@ def rotation_error(Ra: np.ndarray, Rb: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return v, 0.5 * (w * np.eye(3) - _skew(v)) @ Ra.T
 
 
-def rotation_gap(Ra: np.ndarray, Rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """r = vee(skew(Raᵀ Rb)) (≈ the rotation vector from a to b, in a's frame) and D (3, 3) with
-    dr = D (ω_b − ω_a) for world angular velocities ω: D = ½ (tr(M) I − M) Raᵀ, M = Raᵀ Rb."""
-    M = Ra.T @ Rb
-    return _vee(M), 0.5 * (np.trace(M) * np.eye(3) - M) @ Ra.T
-
-
 @dataclass
 class Term:
     name: str
@@ -282,8 +275,8 @@ class Flight(Term):
             c_prev, c_mid, c_next, h1, h2 = _second_difference(self.times, t)
             coefs = ((t - 1, c_prev), (t, c_mid), (t + 1, c_next))
             acc = sum(c * pk.pos(b, k) for k, c in coefs)
-            r2, D2 = rotation_gap(pk.rot(b, t), pk.rot(b, t + 1))
-            r1, D1 = rotation_gap(pk.rot(b, t - 1), pk.rot(b, t))
+            r2, D2 = rotation_error(pk.rot(b, t), pk.rot(b, t + 1))
+            r1, D1 = rotation_error(pk.rot(b, t - 1), pk.rot(b, t))
             w_rate = r2 / h2 - r1 / h1  # change of angular velocity (body frames), zero in free flight
             dtarget = np.zeros((3, 3))  # d target / d v(t→t+1)
             target = self.gravity

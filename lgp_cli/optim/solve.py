@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
 from ..kin.world import World
 from ..lang.vocabulary import GeoLiteral
-from .build import Problem, Settings, build_problem
+from .build import Problem, Settings, build_problem, collisions_missed
 from .evaluation import PathKinematics
 from .modes import DYNAMIC_KINDS
 from .nlp import SolverOptions, solve_nlp
@@ -116,6 +117,16 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
         if prev is not None:
             problem.layout.x0 = transfer(prev[0], prev[1], problem)
         x, result = solve_nlp(problem.nlp, level, problem.layout.x0, options)
+        keep: frozenset = frozenset()
+        for _ in range(3):  # pairs pruned from the start guess may come close: watch them and solve again
+            missed = collisions_missed(world, problem, x, settings, level)
+            if not missed:
+                break
+            keep = keep | missed | problem.watched
+            seconds = result.seconds
+            problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
+            x, result = solve_nlp(problem.nlp, level, x, options)
+            result = replace(result, seconds=result.seconds + seconds)
         plan.timings[level] = time.perf_counter() - t0
         plan.levels.append(result)
         plan.trajectory = _with_events(trajectory_of(world, problem, x), entries, problem)
