@@ -18,6 +18,10 @@ install: $(STAMP)
 
 demo: $(STAMP)
 	$(BIN)/lgp skeletons scenes/tool_use/problem-01.g domains/tool_use.g --depth 3 --limit 40
+	$(BIN)/lgp solve scenes/tool_use/problem-05.g domains/tool_use.g -o lgp-out/demo-throw \
+	  --skeleton "(grasp baxterL blueBall) (throw baxterL blueBall) (place3 blueBall bucket)"
+	$(BIN)/lgp verify lgp-out/demo-throw/plan.json
+	@echo "open lgp-out/demo-throw/replay.html in a browser to watch the throw"
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -89,6 +89,10 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
             continue
         for s in range(seg.start, seg.end + 1):
             allowed[s].append((_group_frames(layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
+        # lift-off and touch-down: an object leaving its parent (or arriving on it) is still (or
+        # already) in contact in the two slices around the switch
+        for s in (*range(seg.end + 1, min(seg.end + 3, grid.T)), *range(max(seg.start - 2, 0), seg.start)):
+            allowed[s].append((_group_frames(layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
     for e in entries:
         if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:
             first = max(grid.slice_of(e.start), 0)
@@ -102,19 +106,25 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
 
 
 def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[frozenset]], x: np.ndarray,
-                      prune: float | None, keep: frozenset = frozenset()) -> dict[tuple[str, str], list[int]]:
+                      prune: float | None, keep: frozenset = frozenset(),
+                      start_watch: bool = False) -> dict[tuple[str, str], list[int]]:
     """Collision pairs to watch and the slices to watch them at: not intended there, and (with `prune`)
-    within `prune` metres at that slice of x, or listed in `keep`."""
+    within `prune` metres at that slice of x, or listed in `keep`. With `start_watch`, pairs of two
+    shapes that rest in the scene are left to the re-check after the solve (a cheaper first problem)."""
     pk = PathKinematics(layout, x)
     out: dict[tuple[str, str], list[int]] = {}
     queries: dict[tuple[str, str], DistanceQuery] = {}
-    static = {s.frame for s in world.shapes if world.model.link_name(s.frame) == "world"}
+    base = world.model
     for s in range(layout.grid.T):
         model = layout.trees[layout.tree_of[s]].model
         for a, b in world.pairs_for(model):
             key = (a.frame, b.frame)
-            if frozenset(key) in intended[s] or (a.frame in static and b.frame in static):
+            if key not in keep and start_watch and base.link_of[a.index] == base.n_links \
+                    and base.link_of[b.index] == base.n_links:
                 continue
+            if frozenset(key) in intended[s] or (model.link_of[a.index] == model.n_links
+                                                 and model.link_of[b.index] == model.n_links):
+                continue  # intended contact, or two shapes that do not move in this slice
             if prune is not None and key not in keep:
                 q = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
                 if q(*pk.rot_and_pos(a.frame, s), *pk.rot_and_pos(b.frame, s)).distance > prune:
@@ -186,16 +196,18 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
     return problem
 
 
-def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: Settings, level: str) -> frozenset:
-    """Pairs closer than the hard margin somewhere in solution x that the problem did not watch."""
+def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: Settings,
+                      level: str) -> dict[tuple[str, str], int]:
+    """Pairs closer than half the hard margin somewhere in solution x that the problem did not watch,
+    with the first slice where that happens."""
     mode = settings.collisions
     if mode == "auto":
         mode = "hard" if level == "path" else "off"
     if mode != "hard":
-        return frozenset()
+        return {}
     intended = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
     near = _pairs_for_slices(world, problem.layout, intended, x, HARD_MARGIN * 0.5)
-    return frozenset(near) - problem.watched
+    return {pair: slices[0] for pair, slices in near.items() if pair not in problem.watched}
 
 
 def _distance(world: World, frames: tuple[str, ...], slices: tuple[int, ...], name: str) -> Distance:
@@ -258,7 +270,7 @@ def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[Ske
     if mode == "off":
         return []
     intended = _intended(world, layout, modes, entries, grid)
-    watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE, keep)
+    watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE, keep, start_watch=True)
     out: list[Term] = []
     for (a, b), slices in watch.items():
         qa, qb = world.shape(a), world.shape(b)

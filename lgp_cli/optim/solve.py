@@ -14,11 +14,11 @@ import numpy as np
 
 from ..kin.world import World
 from ..lang.vocabulary import GeoLiteral
-from .build import Problem, Settings, build_problem, collisions_missed
+from .build import HARD_MARGIN, Problem, Settings, build_problem, collisions_missed
 from .evaluation import PathKinematics
 from .modes import DYNAMIC_KINDS
 from .nlp import SolverOptions, solve_nlp
-from .result import LEVELS, Event, LevelResult, Plan, Trajectory
+from .result import LEVELS, Event, LevelResult, Plan, Trajectory, Violation
 from .skeleton import SkeletonEntry, build_skeleton
 
 
@@ -122,11 +122,16 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             missed = collisions_missed(world, problem, x, settings, level)
             if not missed:
                 break
-            keep = keep | missed | problem.watched
+            keep = keep | frozenset(missed) | problem.watched
             seconds = result.seconds
             problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
             x, result = solve_nlp(problem.nlp, level, x, options)
             result = replace(result, seconds=result.seconds + seconds)
+        else:
+            missed = collisions_missed(world, problem, x, settings, level)
+            if missed:  # honest: a collision the NLP never saw makes the level infeasible
+                found = tuple(Violation("collision (unwatched)", pair, s, HARD_MARGIN) for pair, s in missed.items())
+                result = replace(result, feasible=False, violations=found[:5] + result.violations)
         plan.timings[level] = time.perf_counter() - t0
         plan.levels.append(result)
         plan.trajectory = _with_events(trajectory_of(world, problem, x), entries, problem)
