@@ -1,7 +1,9 @@
-"""End to end: `lgp solve --skeleton` on shipped problems: reports, exit statuses, files."""
+"""End to end: `lgp solve --skeleton` on shipped problems, checked by `lgp verify` (structure and
+tolerances, not raw floats); reports, exit statuses, files."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from click.testing import CliRunner
@@ -14,6 +16,26 @@ def run(*args) -> object:
     result = CliRunner().invoke(main, [str(a) for a in args])
     assert result.exception is None or isinstance(result.exception, SystemExit), result.output
     return result
+
+
+THROW = "(grasp baxterL blueBall) (throw baxterL blueBall) (place3 blueBall bucket)"
+
+
+def test_problem_05_throw_is_feasible_verified_and_lands_on_the_bucket(tmp_path: Path):
+    out = tmp_path / "p05"
+    solved = run("solve", SCENES / "tool_use" / "problem-05.g", DOMAINS / "tool_use.g", "--skeleton", THROW,
+                 "-o", out)
+    assert solved.exit_code == 0, solved.output
+    assert {p.name for p in out.iterdir()} == {"plan.json", "plan.txt", "replay.html"}
+    doc = json.loads((out / "plan.json").read_text())
+    assert [lv["level"] for lv in doc["levels"]] == ["pose", "sequence", "path"]
+    assert all(lv["feasible"] and lv["max_eq"] <= 1e-3 and lv["max_ineq"] <= 1e-3 for lv in doc["levels"])
+    checked = run("verify", out / "plan.json")
+    assert checked.exit_code == 0, checked.output
+    ball = doc["trajectory"]["objects"]["blueBall"][-1]
+    bucket = doc["trajectory"]["objects"]["bucket"][-1]
+    assert abs(ball[0] - bucket[0]) <= 0.15 and abs(ball[1] - bucket[1]) <= 0.15  # on the .3 m plate
+    assert (out / "plan.txt").read_text().splitlines()[-1].startswith("; cost = ")
 
 
 def test_an_out_of_reach_grasp_is_reported_infeasible_not_as_an_error(tmp_path: Path):

@@ -2,7 +2,7 @@
 
 Weights (sum-of-squares costs enter as scale = sqrt(weight)): homing 1e-2 on robot joints, control
 cost 1 on joint velocities (pose: none; sequence: between keyframes) or 1e-1 on accelerations (path),
-collision penalty 1e2 below a 2 cm margin (sequence), collisions as hard inequalities d >= 5 mm (path,
+collision penalty 1e2 below a 2 cm margin (sequence), collisions as hard inequalities d >= 2 mm (path,
 unless `collisions` says otherwise). Physics (flight, sliding, impulses) exists at the path level only.
 """
 
@@ -37,10 +37,10 @@ from .nlp import NLP
 from .skeleton import OPEN, SkeletonEntry
 from .timing import TimeGrid, make_grid
 
-INSIDE_MARGIN = 0.01  # [m] the gripper point stays this far inside the object's box
+INSIDE_MARGIN = 0.002  # [m] the gripper point stays this far inside the object's box
 ABOVE_MARGIN = 0.01  # [m]
 PENALTY_MARGIN = 0.02  # [m]
-HARD_MARGIN = 0.005  # [m]
+HARD_MARGIN = 0.002  # [m]
 PRUNE_DISTANCE = 0.15  # [m] pairs farther apart than this at every slice of the start guess are left out
 
 
@@ -90,8 +90,8 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
         for s in range(seg.start, seg.end + 1):
             allowed[s].append((_group_frames(layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
         # lift-off and touch-down: an object leaving its parent (or arriving on it) is still (or
-        # already) in contact in the two slices around the switch
-        for s in (*range(seg.end + 1, min(seg.end + 3, grid.T)), *range(max(seg.start - 2, 0), seg.start)):
+        # already) in contact in the slice next to the switch
+        for s in (*range(seg.end + 1, min(seg.end + 2, grid.T)), *range(max(seg.start - 1, 0), seg.start)):
             allowed[s].append((_group_frames(layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
     for e in entries:
         if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:

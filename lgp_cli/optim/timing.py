@@ -13,12 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# Phase durations [s] per action: the time from the previous keyframe to this one. Throws and hits
-# are quick; a landing phase is the flight before it. A domain may override them (`durations {...}`).
+# Phase durations [s] per action: the time from the previous keyframe to this one. A throw's phase is
+# the wind-up and release; a landing's (place3) is the flight before it. `--duration` overrides.
 DEFAULT_DURATIONS: dict[str, float] = {
     "grasp": 1.5, "handover": 1.5, "place": 1.5, "graspSlide": 1.5, "push": 1.5, "slideAlong": 1.5,
     "attach": 1.5, "break": 1.0, "hit": 1.0, "hitSlide": 1.0, "hitSlideAndSit": 1.0,
-    "throw": 0.6, "place3": 0.6,
+    "throw": 1.2, "place3": 0.8,
 }
 FALLBACK_DURATION = 1.5  # [s] for actions not listed
 
