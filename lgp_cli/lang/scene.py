@@ -109,6 +109,8 @@ class Joint:
     ctrl_H: float = 1.0
     ctrl_limits: tuple[float, ...] | None = None
     mimic: str | None = None
+    mimic_multiplier: float = 1.0  # q = multiplier * q[mimic] + offset (URDF <mimic>)
+    mimic_offset: float = 0.0
     robot: bool = False
 
 
@@ -167,7 +169,7 @@ _POSE_ATTRS = ("X", "pose", "Q", "rel", "from", "A", "to", "B")
 _KNOWN_ATTRS = {
     "type", "shape", "joint", "size", "color", "mesh", "meshscale", "contact", "fixed", "mass", "q",
     "limits", "ctrl_limits", "ctrl_H", "mimic", "robot", "logical", "axis", "BinvA", "visual",
-    "robotLink", "urdf", "prefix", "inertia", *_POSE_ATTRS,
+    "robotLink", "urdf", "prefix", "inertia", "mimic_multiplier", "mimic_offset", *_POSE_ATTRS,
 }
 _ARRAY_LENGTHS = {"color": (3, 4), "axis": (3,), "meshscale": (1, 3), "size": (1, 2, 3, 4)}
 _SIZE_LENGTHS = {
@@ -291,6 +293,7 @@ class _SceneBuilder:
         h_node = attrs.find("ctrl_H")
         cl_node = attrs.find("ctrl_limits")
         mimic_node = attrs.find("mimic")
+        mult_node, off_node = attrs.find("mimic_multiplier"), attrs.find("mimic_offset")
         return Joint(
             type=jtype,
             name=name,
@@ -300,6 +303,8 @@ class _SceneBuilder:
             ctrl_H=self._numbers(h_node, (1,))[0] if h_node is not None else 1.0,
             ctrl_limits=self._numbers(cl_node) if cl_node is not None else None,
             mimic=str(mimic_node.value) if mimic_node is not None else None,
+            mimic_multiplier=self._numbers(mult_node, (1,))[0] if mult_node is not None else 1.0,
+            mimic_offset=self._numbers(off_node, (1,))[0] if off_node is not None else 0.0,
             robot=attrs.find("robot") is not None,
         )
 

@@ -140,6 +140,8 @@ def expand_robot(node: Node) -> Expansion:
             parts.append(f"ctrl_limits={_num([joint.limit.velocity, joint.limit.effort or 0.0])}")
         if joint.mimic is not None:
             parts.append(f"mimic={prefix}{joint.mimic.joint}")
+            parts.append(f"mimic_multiplier={float(joint.mimic.multiplier or 1.0)!r}")
+            parts.append(f"mimic_offset={float(joint.mimic.offset or 0.0)!r}")
         ends = f"({prefix}{joint.parent} {prefix}{joint.child})"
         lines.append(f"joint {prefix}{joint.name} {ends} {{ {' '.join(parts)} }}")
     for link in robot.links:

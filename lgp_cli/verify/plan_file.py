@@ -12,7 +12,6 @@ import hashlib
 import json
 import math
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -86,28 +85,14 @@ class NoTrajectory(VerifyError):
     """The plan records no trajectory (the optimizer found none): nothing is valid, nothing to check."""
 
 
-def _schema() -> dict:
-    text = (resources.files("lgp_cli") / "output" / "plan.schema.json").read_text()
-    return json.loads(text)
-
-
-def _json_path(parts) -> str:
-    out = ""
-    for p in parts:
-        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
-    return out or "(top level)"
-
-
 def _validate(doc: object, path: Path) -> None:
-    try:
-        import jsonschema
-    except ImportError:
-        raise VerifyError("reading a plan needs the jsonschema package: pip install jsonschema") from None
+    """The plan format's own schema check (lgp_cli/output), as a verify error."""
+    from ..output.plan_json import OutputError, validate_plan
 
-    validator = jsonschema.Draft202012Validator(_schema())
-    error = jsonschema.exceptions.best_match(validator.iter_errors(doc))
-    if error is not None:
-        raise VerifyError(f"{path}: not an lgp plan (schema): at {_json_path(error.absolute_path)}: {error.message}")
+    try:
+        validate_plan(doc, str(path))
+    except OutputError as exc:
+        raise VerifyError(str(exc)) from None
 
 
 def sha256_of(path: Path) -> str:
