@@ -15,7 +15,7 @@ import pytest
 from lgp_cli import __version__
 from lgp_cli.errors import LgpError
 from lgp_cli.optim.result import Event, LevelResult, ModeSegment, Plan, Trajectory, Violation
-from lgp_cli.output.plan_json import UNBOUNDED, dumps_plan, includes_of, plan_document, read_plan, schema
+from lgp_cli.output.plan_json import dumps_plan, includes_of, plan_document, read_plan, schema
 
 
 def level(name: str, feasible: bool = True, **kw) -> LevelResult:
@@ -109,8 +109,8 @@ def test_non_finite_numbers_never_reach_the_file(files, tmp_path):
     text = dumps_plan(doc)  # validated, and json refuses NaN itself (allow_nan=False)
     assert "NaN" not in text and "Infinity" not in text
     assert doc["cost"] is None and doc["feasible"] is False
-    assert doc["levels"][-1]["cost"] == UNBOUNDED and doc["levels"][-1]["max_eq"] == UNBOUNDED
-    assert doc["levels"][-1]["violations"][0]["amount"] == UNBOUNDED
+    assert doc["levels"][-1]["cost"] is None and doc["levels"][-1]["max_eq"] is None
+    assert doc["levels"][-1]["violations"][0]["amount"] is None
     assert "broken" not in doc["timings"] and doc["settings"]["limit"] is None
 
 

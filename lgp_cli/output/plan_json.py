@@ -162,12 +162,12 @@ def _levels(plan: Plan) -> list[dict]:
     out = []
     for r in plan.levels:
         out.append({
-            "level": r.level, "feasible": bool(r.feasible), "status": str(r.status), "cost": _bounded(r.cost),
-            "max_eq": abs(_bounded(r.max_eq)), "max_ineq": abs(_bounded(r.max_ineq)),
+            "level": r.level, "feasible": bool(r.feasible), "status": str(r.status), "cost": _finite_or_none(r.cost),
+            "max_eq": _finite_or_none(abs(r.max_eq)), "max_ineq": _finite_or_none(abs(r.max_ineq)),
             "iterations": int(r.iterations), "seconds": max(_bounded(r.seconds), 0.0),
             "tolerance": _bounded(r.tolerance), "n_vars": int(r.n_vars),
             "violations": [{"feature": v.feature, "frames": list(v.frames), "slice": int(v.slice),
-                            "amount": _bounded(v.amount)} for v in r.violations],
+                            "amount": _finite_or_none(v.amount)} for v in r.violations],
         })
     return out
 
