@@ -166,8 +166,16 @@ def test_fast_grounding_agrees_with_naive_grounding_on_random_states(seed: int):
         facts.add(("INFEASIBLE", "grasp", rng.choice(consts), rng.choice(consts)))
     state = State(frozenset(logic.atom(f) for f in facts))
     for crule in (*logic.decision_rules, *logic.world_rules):
-        fast = logic.groundings(crule, state.facts, state.values, state.index())
+        fast = logic.groundings(crule, state.facts, state.values, state.index())  # generated code
         assert fast == naive_groundings(logic, crule, state), crule.rule
+        assert fast == logic.groundings_generic(crule, state.facts, state.values, state.index()), crule.rule
+        for binding in fast[:3]:  # generated effects agree with interpreted ones
+            from lgp_cli.logic.engine import _Work
+
+            a, b = _Work.from_state(state, True), _Work.from_state(state, True)
+            logic._apply(crule, binding, a, [])
+            logic._apply_generic(crule, binding, b, [])
+            assert a.facts == b.facts and a.values == b.values, crule.rule
 
 
 # -- scene facts --------------------------------------------------------------------------------------

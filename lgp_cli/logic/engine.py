@@ -9,7 +9,7 @@ declaration order, which fixes the order of decisions independent of hashing.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 from ..errors import LogicError
@@ -212,6 +212,8 @@ class Logic:
         # Successors depend only on the state (and, when no rule reads tagged facts, only on its
         # untagged facts), so states reached by different decision orders share one entry.
         self._successor_cache: dict | None = {} if cache_successors else None
+        self._grounders: dict[int, Callable] = {}  # id(rule) -> generated join (see compile_grounder)
+        self._appliers: dict[int, Callable] = {}  # id(rule) -> generated effects (see compile_effects)
 
     # -- symbols -----------------------------------------------------------------------
     def intern(self, name: str) -> int:
@@ -315,6 +317,18 @@ class Logic:
         for lit in crule.ground_checks:
             if not self._holds_ground(lit, facts, values, index):
                 return []
+        if crule.n_vars == 0:
+            return [()]
+        grounder = self._grounders.get(id(crule))
+        if grounder is None:
+            grounder = self._grounders[id(crule)] = compile_grounder(crule, self.any_id)
+        return grounder(facts, values, index)
+
+    def groundings_generic(self, crule: _CRule, facts, values, index) -> list[tuple[int, ...]]:
+        """The same as `groundings`, by interpreting the compiled rule: the reference for tests."""
+        for lit in crule.ground_checks:
+            if not self._holds_ground(lit, facts, values, index):
+                return []
         n = crule.n_vars
         if n == 0:
             return [()]
@@ -386,6 +400,13 @@ class Logic:
 
     # -- effects and chaining ----------------------------------------------------------
     def _apply(self, crule: _CRule, binding: tuple[int, ...], work: _Work, geometry: list | None) -> None:
+        applier = self._appliers.get(id(crule))
+        if applier is None:
+            applier = self._appliers[id(crule)] = compile_effects(crule, self.any_id, self.geo_tags)
+        applier(binding, work, geometry)
+
+    def _apply_generic(self, crule: _CRule, binding: tuple[int, ...], work: _Work, geometry: list | None) -> None:
+        """Effects by interpretation: the reference for `compile_effects`."""
         any_id = self.any_id
         for lit in crule.eff:
             atom = tuple(binding[-1 - p] if p < 0 else p for p in lit.pattern)
@@ -495,3 +516,95 @@ class Logic:
             else:
                 out.extend(komo_to_geo(tag[4:], terms))
         return tuple(out)
+
+
+def _any_match(index: dict, atom: Atom, any_id: int) -> bool:
+    """Whether some fact matches `atom`, ANY being a wildcard."""
+    key = (atom[0], atom[1], len(atom)) if atom[1] != any_id else (atom[0], len(atom))
+    return any(all(p == any_id or p == a for p, a in zip(atom, f)) for f in index.get(key, ()))
+
+
+def compile_grounder(crule: _CRule, any_id: int) -> Callable:
+    """A join specialised to one rule, generated as Python source: one nested loop per positive
+    literal (a membership test when its variables are already bound), constants and repeated
+    variables compared inline, all-different and negated literals checked as early as possible.
+    It returns what the interpreting `Logic.groundings_generic` returns, several times faster."""
+    lines = ["def ground(facts, values, index):", "    out = set()"]
+    consts: dict[str, object] = {"_any_match": _any_match, "ANY": any_id}
+    bound: list[int] = []
+    pad = "    "
+
+    def term(p: int) -> str:
+        return f"v{-1 - p}" if p < 0 else str(p)
+
+    for depth, lit in enumerate(crule.positives):
+        pattern = lit.pattern
+        if not lit.has_any and all(-1 - p in bound for p in pattern if p < 0):
+            atom = "(" + ", ".join(term(p) for p in pattern) + ",)"
+            cond = f"{atom} in facts"
+            if lit.value is not True:
+                consts[f"val{depth}"] = lit.value
+                cond += f" and values.get({atom}, True) == val{depth}"
+            lines.append(f"{pad}for a{depth} in (({atom}),) if {cond} else ():")
+        else:
+            consts[f"key{depth}"] = lit.key
+            lines.append(f"{pad}for a{depth} in index.get(key{depth}, ()):")
+            inner = pad + "    "
+            for i, p in enumerate(pattern):
+                if i == 0:
+                    continue  # the tag is part of the bucket key
+                if p >= 0:
+                    if p != any_id and not (i == 1 and len(lit.key) == 3):
+                        lines.append(f"{inner}if a{depth}[{i}] != {p}: continue")
+                elif -1 - p in bound:
+                    lines.append(f"{inner}if a{depth}[{i}] != v{-1 - p}: continue")
+                else:
+                    v = -1 - p
+                    lines.append(f"{inner}v{v} = a{depth}[{i}]")
+                    if bound:
+                        others = ", ".join(f"v{b}" for b in bound)
+                        lines.append(f"{inner}if v{v} in ({others},): continue")
+                    bound.append(v)
+            if lit.value is not True:
+                consts[f"val{depth}"] = lit.value
+                lines.append(f"{inner}if values.get(a{depth}, True) != val{depth}: continue")
+        pad += "    "
+        for neg in crule.negatives_after[depth]:
+            atom = "(" + ", ".join(term(p) for p in neg.pattern) + ",)"
+            if neg.has_any:
+                lines.append(f"{pad}if _any_match(index, {atom}, ANY): continue")
+            else:
+                lines.append(f"{pad}if {atom} in facts: continue")
+    lines.append(f"{pad}out.add((" + ", ".join(f"v{v}" for v in range(crule.n_vars)) + ",))")
+    lines.append("    return sorted(out)")
+    namespace = dict(consts)
+    exec(compile("\n".join(lines), f"<grounder {crule.rule.name or 'rule'}>", "exec"), namespace)
+    return namespace["ground"]
+
+
+def _delete_matching(work: _Work, atom: Atom, any_id: int) -> None:
+    key = (atom[0], atom[1], len(atom)) if atom[1] != any_id else (atom[0], len(atom))
+    for fact in [f for f in work.index.get(key, ()) if all(p == any_id or p == a for p, a in zip(atom, f))]:
+        work.remove(fact)
+
+
+def compile_effects(crule: _CRule, any_id: int, geo_tags: frozenset) -> Callable:
+    """A rule's effects as generated Python: atoms built inline from the binding, in file order."""
+    lines = ["def apply(b, work, geometry):"]
+    if crule.n_vars:
+        lines.append("    " + ", ".join(f"v{i}" for i in range(crule.n_vars)) + ", = b")
+    consts: dict[str, object] = {"_delete_matching": _delete_matching, "ANY": any_id}
+    for k, lit in enumerate(crule.eff):
+        atom = "(" + ", ".join(f"v{-1 - p}" if p < 0 else str(p) for p in lit.pattern) + ",)"
+        if lit.negated:
+            lines.append(f"    _delete_matching(work, {atom}, ANY)" if lit.has_any else f"    work.remove({atom})")
+        else:
+            consts[f"val{k}"] = lit.value
+            lines.append(f"    work.add({atom}, val{k})")
+            if lit.pattern[0] in geo_tags:
+                lines.append(f"    if geometry is not None: geometry.append(({atom}, val{k}))")
+    if len(lines) == 1 or (len(lines) == 2 and crule.n_vars):
+        lines.append("    return None")
+    namespace = dict(consts)
+    exec(compile("\n".join(lines), f"<effects {crule.rule.name or 'rule'}>", "exec"), namespace)
+    return namespace["apply"]
