@@ -121,8 +121,16 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
 @main.command()
 @click.argument("scene", type=_existing)
 @click.argument("domain", type=_existing)
-@click.option("--skeleton", "-s", "skeleton_text", required=True, metavar="ACTIONS",
-              help='The actions to optimize, e.g. "(grasp baxterR stick) (push stickTip redBall table1)".')
+@click.option("--skeleton", "-s", "skeleton_text", default=None, metavar="ACTIONS",
+              help='Optimize these actions, e.g. "(grasp baxterR stick) (push stickTip redBall table1)"; '
+                   "without it, search for skeletons.")
+@click.option("--max-depth", type=click.IntRange(1, 8), default=4, show_default=True,
+              help="Search: longest skeleton, in actions.")
+@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=300.0, show_default=True,
+              help="Search: stop after this many seconds.")
+@click.option("--solutions", type=click.IntRange(1), default=1, show_default=True,
+              help="Search: stop after this many path-feasible plans.")
+@click.option("--quiet", "-q", is_flag=True, help="Search: no progress lines.")
 @click.option("--output", "-o", "outdir", type=click.Path(file_okay=False), default=None,
               help="Folder for plan.json, plan.txt and replay.html [default: lgp-out/SCENE-NAME].")
 @click.option("--level", type=click.Choice(LEVELS), default="path", show_default=True,
@@ -138,10 +146,12 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
               help="Feasibility tolerance on every constraint [m, rad, ...].")
 @click.option("--max-seconds", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
               help="Time limit per level.")
-def solve(scene: str, domain: str, skeleton_text: str, outdir: str | None, level: str, collisions: str, steps: int,
+def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, time_limit: float, solutions: int,
+          quiet: bool, outdir: str | None, level: str, collisions: str, steps: int,
           durations: tuple[str, ...], friction: float, tolerance: float, max_seconds: float) -> None:
-    """Optimize a given skeleton into a robot trajectory, level by level; write plan.json, plan.txt and
-    replay.html. Exit status 0 when the last level is feasible, 3 when it is not."""
+    """Find and optimize plans: with --skeleton, that skeleton level by level (plan.json, plan.txt,
+    replay.html in OUTDIR); without, a multi-bound tree search (OUTDIR/sol-K/..., summary.json,
+    tree.json). Exit status 0 when a feasible plan was found, 3 when not."""
     from pathlib import Path
 
     from .kin.memory import keep_freed_memory
@@ -163,6 +173,12 @@ def solve(scene: str, domain: str, skeleton_text: str, outdir: str | None, level
             sep = ""
         if not sep or not name.strip() or table.get(name.strip(), 0) <= 0:
             raise click.BadParameter(f"'{item}': expected ACTION=SECONDS, e.g. throw=0.5", param_hint="--duration")
+    settings = Settings(steps=steps, collisions=collisions, friction=friction, durations=table)
+    options = SolverOptions(tolerance=tolerance, max_seconds=max_seconds)
+    target = Path(outdir) if outdir else Path("lgp-out") / Path(scene).stem
+    if skeleton_text is None:
+        _search(problem, scene, domain, target, settings, options, max_depth, time_limit, solutions, quiet)
+        return
     try:
         steps_taken = follow(problem.logic, problem.start, parse_decisions(skeleton_text))
         if isinstance(steps_taken, StepError):
@@ -171,16 +187,13 @@ def solve(scene: str, domain: str, skeleton_text: str, outdir: str | None, level
     except LgpError as exc:
         _fail(exc)
     levels = LEVELS[: LEVELS.index(level) + 1]
-    settings = Settings(steps=steps, collisions=collisions, friction=friction, durations=table)
     plan = optimize_skeleton(world, scene, domain, [str(s.decision) for s in steps_taken],
-                             [s.geometry for s in steps_taken], levels=levels, settings=settings,
-                             options=SolverOptions(tolerance=tolerance, max_seconds=max_seconds))
+                             [s.geometry for s in steps_taken], levels=levels, settings=settings, options=options)
     for result in plan.levels:
         click.echo(level_row(result))
         if not result.feasible:
             for violation in result.violations:
                 click.echo(f"    violated: {violation}")
-    target = Path(outdir) if outdir else Path("lgp-out") / Path(scene).stem
     try:
         written = write_plan(plan, target, problem.scene)
     except OSError as exc:
@@ -190,6 +203,51 @@ def solve(scene: str, domain: str, skeleton_text: str, outdir: str | None, level
         last = plan.levels[-1]
         click.echo(f"no feasible plan: the skeleton is infeasible at the {last.level} level", err=True)
         sys.exit(EXIT_NO_PLAN)
+
+
+def _search(problem: Problem, scene: str, domain: str, target, settings, options, max_depth: int,
+            time_limit: float, wanted: int, quiet: bool) -> None:
+    """`lgp solve` without a skeleton: run the tree search and write what it found."""
+    from .kin.world import World
+    from .output.write import write_plan
+    from .search.mbts import Search, SearchOptions
+    from .search.report import failure_report, summary_document, tree_document, write_json
+
+    world = World(problem.scene)
+    interactive = sys.stderr.isatty()
+
+    def progress(line: str) -> None:
+        click.echo(("\r" + line) if interactive else line, err=True, nl=not interactive)
+
+    search = Search(problem.logic, problem.start, world, scene, domain,
+                    SearchOptions(max_depth=max_depth, time_limit=time_limit, solutions=wanted, settings=settings,
+                                  solver=options), progress=None if quiet else progress)
+    result = search.run()
+    if interactive and not quiet:
+        click.echo("", err=True)
+    try:
+        target.mkdir(parents=True, exist_ok=True)
+        folders = []
+        for k, solution in enumerate(result.solutions, start=1):
+            folder = f"sol-{k}"
+            solution.plan.search = {"found_after": solution.found_after, "node": solution.node.id,
+                                    "expanded": result.stats.expanded, "nodes": result.stats.nodes}
+            write_plan(solution.plan, target / folder, problem.scene)
+            folders.append(folder)
+        write_json(target / "summary.json", summary_document(result, folders))
+        write_json(target / "tree.json", tree_document(result))
+    except OSError as exc:
+        _fail(LgpError(f"cannot write {target}: {exc.strerror or exc}"))
+    if not result.solutions:
+        for line in failure_report(result):
+            click.echo(line, err=True)
+        click.echo(f"no feasible plan found; see {target / 'tree.json'}", err=True)
+        sys.exit(EXIT_NO_PLAN)
+    click.echo(f"{'#':>2}  {'cost':>8}  {'found after':>11}  skeleton")
+    for k, solution in enumerate(result.solutions, start=1):
+        actions = " ".join(solution.plan.actions)
+        click.echo(f"{k:>2}  {solution.plan.cost:8.4g}  {solution.found_after:9.1f} s  {actions}")
+    click.echo(f"wrote {target}/sol-1..{len(result.solutions)}, summary.json, tree.json")
 
 
 @main.command()

@@ -1,0 +1,221 @@
+"""Multi-bound tree search (Toussaint & Lopes 2017; RSS'18): symbolic expansion breadth first,
+pose bounds along the prefixes of goal skeletons, then the sequence and path levels for the most
+promising goal nodes. An infeasible bound rules out the node's subtree and, through a learned
+(INFEASIBLE decision) fact, the same decision elsewhere below the point where its object last moved.
+
+Bounds are cached per skeleton prefix; the search is deterministic (queues are ordered by cost, then
+creation order).
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import time
+from collections import Counter, deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from ..kin.world import World
+from ..logic.engine import Logic, State
+from ..optim.build import Settings
+from ..optim.nlp import SolverOptions
+from ..optim.result import LevelResult, Plan
+from ..optim.solve import optimize_skeleton
+from .tree import Node
+
+
+@dataclass(frozen=True)
+class SearchOptions:
+    max_depth: int = 4
+    time_limit: float = 60.0  # [s] wall time of the whole search
+    solutions: int = 1  # stop after this many path-feasible plans
+    settings: Settings = field(default_factory=Settings)
+    solver: SolverOptions = field(default_factory=SolverOptions)
+
+
+@dataclass
+class SearchStats:
+    expanded: int = 0
+    nodes: int = 1
+    computed: Counter = field(default_factory=Counter)  # level -> bounds computed
+    feasible: Counter = field(default_factory=Counter)
+    infeasible: Counter = field(default_factory=Counter)
+    learned: int = 0  # INFEASIBLE facts added
+    seconds: float = 0.0
+
+    def line(self, solutions: int, best: float | None) -> str:
+        levels = " ".join(f"{lv} {self.feasible[lv]}/{self.computed[lv]}" for lv in ("pose", "sequence", "path"))
+        cost = f"{best:.3g}" if best is not None else "-"
+        return (f"{self.seconds:6.1f} s  expanded {self.expanded}  nodes {self.nodes}  feasible/computed: {levels}"
+                f"  solutions {solutions}  best {cost}")
+
+
+@dataclass
+class Solution:
+    plan: Plan
+    found_after: float  # [s] since the search started
+    node: Node
+
+
+@dataclass
+class SearchResult:
+    root: Node
+    solutions: list[Solution]
+    stats: SearchStats
+    exhausted: bool  # every skeleton up to max_depth was decided
+
+
+class Search:
+    def __init__(self, logic: Logic, start: State, world: World, scene_path: str, domain_path: str,
+                 options: SearchOptions, progress: Callable[[str], None] | None = None) -> None:
+        self.logic, self.world = logic, world
+        self.scene_path, self.domain_path = scene_path, domain_path
+        self.options = options
+        self.progress = progress
+        self.counter = itertools.count()
+        self.root = Node(next(self.counter), None, None, start, 0)
+        self.stats = SearchStats()
+        self.cache: dict[tuple[tuple[str, ...], str], Plan] = {}
+        self.learned: list[tuple[Node, tuple[str, ...]]] = []  # (branch node, INFEASIBLE fact terms)
+        self.solutions: list[Solution] = []
+        self._expand: deque[Node] = deque([self.root])
+        self._pose: deque[Node] = deque()
+        self._queued_pose: set[int] = set()
+        self._seq: list = []
+        self._path: list = []
+        self._start = 0.0
+
+    # -- bounds --------------------------------------------------------------------------
+    def _bound(self, node: Node, levels: tuple[str, ...]) -> Plan:
+        key = (node.skeleton(), levels[-1])
+        plan = self.cache.get(key)
+        if plan is None:
+            steps = [n.step for n in node.path()]
+            plan = optimize_skeleton(self.world, self.scene_path, self.domain_path, [str(s.decision) for s in steps],
+                                     [s.geometry for s in steps], levels=levels, settings=self.options.settings,
+                                     options=self.options.solver)
+            self.cache[key] = plan
+            for result in plan.levels:
+                node.results.setdefault(result.level, result)
+            level = levels[-1]
+            self.stats.computed[level] += 1
+            (self.stats.feasible if plan.feasible and plan.levels[-1].level == level
+             else self.stats.infeasible)[level] += 1
+        return plan
+
+    def _label_infeasible(self, node: Node, result: LevelResult) -> None:
+        """Rule out node's subtree; learn (INFEASIBLE decision) where its object last moved."""
+        reason = f"{result.level}: " + (str(result.violations[0]) if result.violations else result.status)
+        for n in node.subtree():
+            if not n.infeasible:
+                n.infeasible, n.why = True, reason
+        decision = node.step.decision
+        fact = ("INFEASIBLE", decision.rule, *decision.args)
+        branch = node.parent
+        while branch is not None and branch.parent is not None and not self._blocks(branch.state, fact):
+            branch = branch.parent
+        branch = branch or self.root
+        self.learned.append((branch, fact))
+        self.stats.learned += 1
+        for n in branch.subtree():  # the same decision elsewhere below the branch point
+            if n.step is not None and n.step.decision == decision and not n.infeasible:
+                for m in n.subtree():
+                    m.infeasible, m.why = True, f"learned: {' '.join(fact)}"
+
+    def _blocks(self, state: State, fact: tuple[str, ...]) -> bool:
+        """Whether `state` carries block(INFEASIBLE R ...) matching fact (ANY as wildcard)."""
+        block_tag = self.logic.ids.get("block")
+        any_id = self.logic.any_id
+        target = tuple(self.logic.ids.get(t, -1) for t in fact)
+        for atom in state.facts:
+            if atom[0] == block_tag and len(atom) == len(target) + 1 and \
+                    all(a == any_id or a == t for a, t in zip(atom[1:], target)):
+                return True
+        return False
+
+    # -- expansion -----------------------------------------------------------------------
+    def _expand_node(self, node: Node) -> None:
+        node.expanded = True
+        self.stats.expanded += 1
+        state = node.state
+        ancestors = {id(n) for n in node.path()} | {id(self.root)}
+        extra = [self.logic.atom(f) for b, f in self.learned if id(b) in ancestors]
+        if extra:
+            state = self.logic.with_facts(state, extra)
+        for succ in self.logic.successors(state):
+            child = Node(next(self.counter), node, succ, succ.state, node.depth + 1)
+            node.children.append(child)
+            self.stats.nodes += 1
+            if child.terminal:
+                for n in child.path():
+                    if "pose" not in n.results and n.id not in self._queued_pose:
+                        self._pose.append(n)
+                        self._queued_pose.add(n.id)
+            elif child.depth < self.options.max_depth:
+                self._expand.append(child)
+
+    # -- the loop ------------------------------------------------------------------------
+    def _pose_step(self) -> bool:
+        """One pose bound: of the first node on the queued node's path that has none (parents first)."""
+        while self._pose:
+            node = self._pose[0]
+            if node.infeasible or "pose" in node.results:
+                self._pose.popleft()
+                continue
+            target = next(n for n in node.path() if "pose" not in n.results)
+            plan = self._bound(target, ("pose",))
+            result = plan.levels[-1]
+            if not result.feasible:
+                self._label_infeasible(target, result)
+            elif target.terminal:
+                heapq.heappush(self._seq, (result.cost, target.id, target))
+            return True
+        return False
+
+    def _queue_step(self, queue: list, level: str, after: list | None) -> bool:
+        while queue:
+            _, _, node = heapq.heappop(queue)
+            if node.infeasible:
+                continue
+            levels = ("pose", "sequence") if level == "sequence" else ("pose", "sequence", "path")
+            plan = self._bound(node, levels)
+            result = plan.levels[-1]
+            if not (result.feasible and result.level == level):
+                self._label_infeasible(node, result)
+            elif after is not None:
+                heapq.heappush(after, (result.cost, node.id, node))
+            else:
+                self.solutions.append(Solution(plan, time.perf_counter() - self._start, node))
+            return True
+        return False
+
+    def run(self) -> SearchResult:
+        self._start = time.perf_counter()
+        last_report = 0.0
+        exhausted = False
+        while len(self.solutions) < self.options.solutions:
+            now = time.perf_counter() - self._start
+            self.stats.seconds = now
+            if now > self.options.time_limit:
+                break
+            worked = False
+            while self._expand and not worked:  # one symbolic expansion per round
+                node = self._expand.popleft()
+                if not node.infeasible:
+                    self._expand_node(node)
+                    worked = True
+            worked = self._pose_step() or worked
+            worked = self._queue_step(self._seq, "sequence", self._path) or worked
+            worked = self._queue_step(self._path, "path", None) or worked
+            if self.progress is not None and (now - last_report > 1.0 or not worked):
+                self.progress(self.stats.line(len(self.solutions), self.best_cost()))
+                last_report = now
+            if not worked:
+                exhausted = True
+                break
+        self.stats.seconds = time.perf_counter() - self._start
+        return SearchResult(self.root, sorted(self.solutions, key=lambda s: s.plan.cost), self.stats, exhausted)
+
+    def best_cost(self) -> float | None:
+        return min((s.plan.cost for s in self.solutions), default=None)

@@ -1,0 +1,55 @@
+"""The search tree: one node per skeleton prefix, with its logic state and the bounds computed on it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..logic.engine import State, Successor
+from ..optim.result import LevelResult
+
+
+@dataclass(eq=False)
+class Node:
+    id: int
+    parent: Node | None
+    step: Successor | None  # the decision that led here (None at the root)
+    state: State
+    depth: int
+    children: list[Node] = field(default_factory=list)
+    expanded: bool = False
+    infeasible: bool = False
+    why: str = ""  # the first reason this node (or an ancestor) was ruled out
+    results: dict[str, LevelResult] = field(default_factory=dict)
+
+    @property
+    def terminal(self) -> bool:
+        return self.step is not None and self.step.quit
+
+    @property
+    def decision(self) -> str:
+        return str(self.step.decision) if self.step is not None else ""
+
+    def path(self) -> list[Node]:
+        """Root to this node, root excluded."""
+        out: list[Node] = []
+        node: Node | None = self
+        while node is not None and node.step is not None:
+            out.append(node)
+            node = node.parent
+        return out[::-1]
+
+    def skeleton(self) -> tuple[str, ...]:
+        return tuple(n.decision for n in self.path())
+
+    def subtree(self) -> list[Node]:
+        out, stack = [], [self]
+        while stack:
+            node = stack.pop()
+            out.append(node)
+            stack.extend(node.children)
+        return out
+
+    def __repr__(self) -> str:
+        flags = "T" if self.terminal else ""
+        flags += "x" if self.infeasible else ""
+        return f"Node({self.id} {' '.join(self.skeleton()) or 'root'} {flags})"

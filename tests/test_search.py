@@ -1,0 +1,51 @@
+"""The tree search: symbolic expansion, bounds, infeasibility learning, outputs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from click.testing import CliRunner
+from conftest import DOMAINS, SCENES
+
+from lgp_cli.cli import main
+from lgp_cli.kin.world import World
+from lgp_cli.lang.domain import load_domain
+from lgp_cli.lang.scene import load_scene
+from lgp_cli.logic.problem import make_problem
+from lgp_cli.optim.build import Settings
+from lgp_cli.search.mbts import Search, SearchOptions
+
+
+def test_an_out_of_reach_goal_is_exhausted_with_a_report(tmp_path: Path):
+    """Problem 01 at depth 1: both direct grasps of the ball are out of reach, so the search ends,
+    exhausted, with exit 3, the reasons, and tree.json recording both attempts."""
+    out = tmp_path / "s01"
+    result = CliRunner().invoke(main, ["solve", str(SCENES / "tool_use" / "problem-01.g"), str(DOMAINS / "tool_use.g"),
+                                       "--max-depth", "1", "--quiet", "-o", str(out)])
+    assert result.exit_code == 3, result.output
+    assert "deepest feasible prefixes" in result.output and "most frequent reasons" in result.output
+    tree = json.loads((out / "tree.json").read_text())
+    tried = [n for n in tree["nodes"] if n["decision"] and n["bounds"]]
+    assert {n["decision"] for n in tried} >= {"(grasp baxterL redBall)", "(grasp baxterR redBall)"}
+    assert all(n["infeasible"] and not n["bounds"]["pose"]["feasible"] for n in tried)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["solutions"] == [] and summary["stats"]["exhausted"]
+
+
+def test_an_infeasible_decision_is_learned_and_pruned_elsewhere():
+    scene = load_scene(SCENES / "tool_use" / "problem-01.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p01", "tool_use",
+                    SearchOptions(max_depth=2, time_limit=60, settings=Settings(collisions="off")))
+    search._expand_node(search.root)
+    grasp_ball = next(c for c in search.root.children if c.decision == "(grasp baxterR redBall)")
+    plan = search._bound(grasp_ball, ("pose",))
+    assert not plan.feasible
+    search._label_infeasible(grasp_ball, plan.levels[-1])
+    assert grasp_ball.infeasible and search.stats.learned == 1
+    # below another first decision that does not move the ball, the same grasp is not offered again
+    stick = next(c for c in search.root.children if c.decision == "(grasp baxterL stick)")
+    search._expand_node(stick)
+    assert "(grasp baxterR redBall)" not in {c.decision for c in stick.children}
+    assert "(grasp baxterR stickTip)" not in {c.decision for c in stick.children}  # the hook is held
