@@ -96,3 +96,84 @@ def test_a_thrown_ball_flies_on_a_parabola_with_real_gravity(throw_setup):
         assert np.allclose(acc, [0, 0, -9.81], atol=1e-4), (k, acc)
     bucket = world.scene.world_pose("bucket").pos
     assert abs(p[-1, 0] - bucket[0]) < 0.15 and abs(p[-1, 1] - bucket[1]) < 0.15
+
+
+PUSH = "(grasp baxterR stick) (push stickTip redBall table1) (grasp baxterL redBall)"
+
+
+@pytest.fixture(scope="module")
+def push_path():
+    scene = load_scene(SCENES / "tool_use" / "problem-01.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    steps = follow(problem.logic, problem.start, parse_decisions(PUSH))
+    world = World(scene)
+    entries = build_skeleton([s.geometry for s in steps])
+    problem = build_problem(world, entries, [s.decision.rule for s in steps], "path",
+                            Settings(steps=2, collisions="hard"))
+    problem.world = world  # coal's queries point into the world's geometries: keep it alive
+    return problem
+
+
+def _term_dense(term, layout, x):
+    from lgp_cli.optim.evaluation import PathKinematics
+
+    values, blocks = term.evaluate(PathKinematics(layout, x))
+    J = np.zeros((term.rows, layout.n))
+    for row0, cols, block in blocks:
+        if np.ndim(row0):
+            np.add.at(J, (np.repeat(row0, cols.shape[1]), cols.ravel()), block.ravel())
+        else:
+            J[row0: row0 + block.shape[0]][:, cols] += block
+    return values, J
+
+
+@pytest.mark.parametrize("kind", ["touch", "onSurface", "no jump"])
+def test_push_terms_match_finite_differences(push_path, kind: str):
+    layout = push_path.layout
+    x = layout.x0 + 0.03 * np.random.default_rng(5).standard_normal(layout.n)
+    terms = [t for t in push_path.terms if t.name == kind]
+    assert terms
+    h = 1e-6
+    for term in terms:
+        values, J = _term_dense(term, layout, x)
+        fd = np.empty_like(J)
+        for i in range(layout.n):
+            e = np.zeros(layout.n)
+            e[i] = h
+            fd[:, i] = (_term_dense(term, layout, x + e)[0] - _term_dense(term, layout, x - e)[0]) / (2 * h)
+        tol = 1e-4 if kind == "touch" else 1e-6  # coal's witness points converge to 1e-8
+        assert np.abs(J - fd).max() <= tol * max(1.0, np.abs(fd).max()), term
+
+
+def test_collision_broad_phase_is_a_lower_bound_with_an_exact_jacobian(push_path):
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.features import Collisions
+
+    layout = push_path.layout
+    (term,) = [t for t in push_path.terms if isinstance(t, Collisions)]
+    x = layout.x0 + 0.002 * np.random.default_rng(7).standard_normal(layout.n)
+    exact = term.values(PathKinematics(layout, x))  # margin − d with the default broad phase
+    term.broad = -np.inf  # every row from the bounding spheres
+    try:
+        spheres, J = _term_dense(term, layout, x)
+        assert np.all(spheres >= exact - 1e-9)  # the sphere gap never exceeds the distance: conservative
+        h = 1e-6
+        fd = np.empty_like(J)
+        for i in range(layout.n):
+            e = np.zeros(layout.n)
+            e[i] = h
+            fd[:, i] = (_term_dense(term, layout, x + e)[0] - _term_dense(term, layout, x - e)[0]) / (2 * h)
+        assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max())
+    finally:
+        term.broad = 0.05
+        term._plans.clear()
+
+
+def test_values_alone_agree_with_the_full_evaluation(push_path):
+    nlp = push_path.nlp
+    x = push_path.layout.x0 + 0.01
+    full = nlp.evaluate(x)
+    nlp._cached_x = None
+    alone = nlp.values(x + 0.0)
+    for kind in ("sos", "eq", "ineq"):
+        assert np.allclose(alone[kind], full[kind][0], atol=1e-9), kind

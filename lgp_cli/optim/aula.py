@@ -22,13 +22,13 @@ from .nlp import NLP
 @dataclass(frozen=True)
 class AulaOptions:
     tolerance: float = 1e-3  # target on max |h| and max(g, 0)
-    mu: float = 10.0  # initial penalty
-    mu_growth: float = 2.0
+    mu: float = 100.0  # initial penalty (constraints in m and rad against costs of order 1)
+    mu_growth: float = 5.0
     mu_max: float = 1e6
     outer: int = 25
     inner: int = 40
     max_step: float = 0.2  # [rad, m] largest step (infinity norm), as the reference uses
-    step_tolerance: float = 1e-5
+    step_tolerance: float = 1e-3  # [rad, m] an inner loop ends below this step; λ is updated then
     max_seconds: float = 30.0
 
 
@@ -64,7 +64,14 @@ def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: 
 
 
 def _value(nlp: NLP, x: np.ndarray, lam_h, lam_g, mu) -> float:
-    return _stacked(nlp, x, lam_h, lam_g, mu)[2]
+    """The augmented Lagrangian's value alone (no Jacobians): what a trial step needs."""
+    ev = nlp.values(x)
+    r_c, h, g = ev["sos"], ev["eq"], ev["ineq"]
+    active = (g > 0) | (lam_g > 0)
+    r_h = h + lam_h / (2 * mu)
+    r_g = np.where(active, g + lam_g / (2 * mu), 0.0)
+    constant = -np.sum(lam_h ** 2) / (4 * mu) - np.sum(np.where(active, lam_g ** 2, 0.0)) / (4 * mu)
+    return float(r_c @ r_c + mu * (r_h @ r_h + r_g @ r_g) + constant)
 
 
 def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions()) -> AulaResult:

@@ -19,7 +19,7 @@ from .evaluation import PathKinematics
 from .features import (
     GRAVITY,
     Above,
-    CollisionPenalty,
+    Collisions,
     ControlCost,
     Distance,
     Flight,
@@ -41,6 +41,7 @@ INSIDE_MARGIN = 0.002  # [m] the gripper point stays this far inside the object'
 ABOVE_MARGIN = 0.01  # [m]
 PENALTY_MARGIN = 0.02  # [m]
 HARD_MARGIN = 0.002  # [m]
+BROAD_PHASE = 0.05  # [m] collision rows whose bounding spheres are this far apart skip the exact query
 PRUNE_DISTANCE = 0.15  # [m] pairs farther apart than this at every slice of the start guess are left out
 
 
@@ -191,7 +192,7 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
     collision_terms = _collisions(world, layout, modes, entries, grid, settings, level, keep_pairs)
     terms.extend(collision_terms)
     problem = Problem(grid, modes, layout, terms, NLP(layout, terms))
-    problem.watched = frozenset(t.frames for t in collision_terms)
+    problem.watched = frozenset(pair for t in collision_terms for pair in t.pairs)
     problem.entries = entries
     return problem
 
@@ -271,14 +272,27 @@ def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[Ske
         return []
     intended = _intended(world, layout, modes, entries, grid)
     watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE, keep, start_watch=True)
-    out: list[Term] = []
-    for (a, b), slices in watch.items():
+    if not watch:
+        return []
+    pairs = list(watch)
+    queries, spheres = [], np.empty((len(pairs), 2, 4))
+    for p, (a, b) in enumerate(pairs):
         qa, qb = world.shape(a), world.shape(b)
-        query = DistanceQuery(qa.geometry, qb.geometry, 1e-6)
-        if mode == "hard":
-            out.append(Distance("collision", "ineq", (a, b), tuple(slices), query=query, target=HARD_MARGIN,
-                                as_margin=True))
-        else:
-            out.append(CollisionPenalty("collision", "sos", (a, b), tuple(slices), scale=10.0,
-                                        pairs=[(query, a, b)], margin=PENALTY_MARGIN))
-    return out
+        queries.append(DistanceQuery(qa.geometry, qb.geometry, 1e-6))
+        for side, shape in enumerate((qa, qb)):
+            centre, radius = bounding_sphere(shape.geometry)
+            spheres[p, side] = (*centre, radius)
+    pair_slices = [tuple(watch[pair]) for pair in pairs]
+    slices = tuple(s for ss in pair_slices for s in ss)
+    if mode == "hard":
+        return [Collisions("collision", "ineq", (), slices, pairs=pairs, pair_slices=pair_slices, queries=queries,
+                           spheres=spheres, margin=HARD_MARGIN, broad=BROAD_PHASE)]
+    return [Collisions("collision", "sos", (), slices, scale=10.0, pairs=pairs, pair_slices=pair_slices,
+                       queries=queries, spheres=spheres, margin=PENALTY_MARGIN, broad=PENALTY_MARGIN)]
+
+
+def bounding_sphere(geometry) -> tuple[np.ndarray, float]:
+    """Centre (3,) in the shape's frame [m] and radius [m] of a sphere around a coal geometry's local
+    bounding box (swept-sphere radius included)."""
+    geometry.computeLocalAABB()
+    return np.asarray(geometry.aabb_center, dtype=float).copy(), float(geometry.aabb_radius)

@@ -14,7 +14,9 @@ import numpy as np
 
 from .evaluation import PathKinematics
 
-Block = tuple[int, np.ndarray, np.ndarray]
+# (first row, x-columns (c,), Jacobian (r, c)), or for rows with columns of their own
+# (rows (k,), x-columns (k, c), Jacobian (k, c))
+Block = tuple[int | np.ndarray, np.ndarray, np.ndarray]
 
 GRAVITY = np.array([0.0, 0.0, -9.81])  # [m/s²]
 
@@ -46,6 +48,22 @@ def rotation_error(Ra: np.ndarray, Rb: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return v, 0.5 * (w * np.eye(3) - _skew(v)) @ Ra.T
 
 
+def rotation_errors(Ra: np.ndarray, Rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`rotation_error` for (k, 3, 3) batches: r (k, 3), D (k, 3, 3)."""
+    from ..kin.so3 import matrix_to_quat
+
+    q = matrix_to_quat(np.swapaxes(Ra, -1, -2) @ Rb)  # (k, 4), w >= 0
+    w, v = q[:, 0], q[:, 1:]
+    M = w[:, None, None] * np.eye(3)
+    M[:, 0, 1] += v[:, 2]
+    M[:, 0, 2] -= v[:, 1]
+    M[:, 1, 0] -= v[:, 2]
+    M[:, 1, 2] += v[:, 0]
+    M[:, 2, 0] += v[:, 1]
+    M[:, 2, 1] -= v[:, 0]  # w I − [v]×
+    return v, 0.5 * M @ np.swapaxes(Ra, -1, -2)
+
+
 @dataclass
 class Term:
     name: str
@@ -60,6 +78,14 @@ class Term:
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         raise NotImplementedError
+
+    def values(self, pk: PathKinematics) -> np.ndarray:
+        """The rows' values alone (R,); terms with costly Jacobians skip them here."""
+        return self.evaluate(pk)[0]
+
+    def row_groups(self) -> list[tuple[tuple[str, ...], int, int]]:
+        """(frames, first row, end row) of the rows a report names together (default: all rows)."""
+        return [(self.frames, 0, self.rows)]
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.kind} {self.name} {' '.join(self.frames)}: {self.rows} rows)"
@@ -176,31 +202,34 @@ class Distance(Term):
     as_margin: bool = False  # True: rows margin − d <= 0 with target as margin
     last_normals: dict = field(default_factory=dict)  # slice -> a-to-b unit normal at the last evaluation
 
-    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+    def _rows(self, pk: PathKinematics, jacobian: bool) -> tuple[np.ndarray, list[Block]]:
         """One coal query per slice; the Jacobians n·(J_b(p_b) − J_a(p_a)) batched per mode tree, using
-        nᵀ[d]×J_ω = (n × d)ᵀ J_ω for witness points at offset d from their frames."""
+        nᵀ[d]×J_ω = (n × d)ᵀ J_ω for witness points at offset d from their frames; one block per tree."""
         a, b = self.frames
         k = len(self.slices)
         dist, pa, pb, normal = np.empty(k), np.empty((k, 3)), np.empty((k, 3)), np.empty((k, 3))
-        sign = -1.0 if self.as_margin else 1.0
-        rows: list = [None] * k
-        query = self.query
+        factor = self.scale * (-1.0 if self.as_margin else 1.0)
+        blocks: list[Block] = []
         for j, where, r in pk.tree_slices(self.slices):
             Ra, Rb = pk.tree_array("rot", a, j)[r], pk.tree_array("rot", b, j)[r]
             Pa, Pb = pk.tree_array("pos", a, j)[r], pk.tree_array("pos", b, j)[r]
             for i, w in enumerate(where):
-                hit = query(Ra[i], Pa[i], Rb[i], Pb[i])
+                hit = self.query(Ra[i], Pa[i], Rb[i], Pb[i])
                 dist[w], pa[w], pb[w], normal[w] = hit.distance, hit.point_a, hit.point_b, hit.normal
                 self.last_normals[self.slices[w]] = hit.normal
-            n = normal[where]
-            J = (np.einsum("ki,kin->kn", n, pk.tree_array("jpos", b, j)[r] - pk.tree_array("jpos", a, j)[r])
-                 - np.einsum("ki,kin->kn", _cross_rows(n, pb[where] - Pb), pk.tree_array("jang", b, j)[r])
-                 + np.einsum("ki,kin->kn", _cross_rows(n, pa[where] - Pa), pk.tree_array("jang", a, j)[r]))
-            J *= self.scale * sign
-            cols = pk.layout.index[j][r]
-            for i, w in enumerate(where):
-                rows[w] = (int(w), cols[i], J[i][None])
-        return self.scale * sign * (dist - self.target), rows
+            if jacobian:
+                n = normal[where]
+                J = (np.einsum("ki,kin->kn", n, pk.tree_array("jpos", b, j)[r] - pk.tree_array("jpos", a, j)[r])
+                     - np.einsum("ki,kin->kn", _cross_rows(n, pb[where] - Pb), pk.tree_array("jang", b, j)[r])
+                     + np.einsum("ki,kin->kn", _cross_rows(n, pa[where] - Pa), pk.tree_array("jang", a, j)[r]))
+                blocks.append((where, pk.layout.index[j][r], factor * J))
+        return factor * (dist - self.target), blocks
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        return self._rows(pk, True)
+
+    def values(self, pk: PathKinematics) -> np.ndarray:
+        return self._rows(pk, False)[0]
 
 
 @dataclass(repr=False)
@@ -249,15 +278,6 @@ class NoJump(Term):
         return self.scale * np.concatenate((dp, dr)), blocks
 
 
-def _second_difference(times: np.ndarray, t: int) -> tuple[float, float, float, float, float]:
-    """Coefficients of p(t−1), p(t), p(t+1) in the acceleration at slice t, and the steps h1, h2 [s]
-    (slice −1 is the prefix at time 0)."""
-    h1 = times[t] - (times[t - 1] if t >= 1 else 0.0)
-    h2 = times[t + 1] - times[t]
-    hm = 0.5 * (h1 + h2)
-    return 1.0 / (h1 * hm), -(1.0 / h1 + 1.0 / h2) / hm, 1.0 / (h2 * hm), h1, h2
-
-
 @dataclass(repr=False)
 class Flight(Term):
     """Ballistic flight of B at slices `slices[::6]`: acceleration = gravity, angular velocity constant.
@@ -270,34 +290,44 @@ class Flight(Term):
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         (b,) = self.frames
-        values, blocks = [], []
-        for i, t in enumerate(self.slices[::6]):
-            c_prev, c_mid, c_next, h1, h2 = _second_difference(self.times, t)
-            coefs = ((t - 1, c_prev), (t, c_mid), (t + 1, c_next))
-            acc = sum(c * pk.pos(b, k) for k, c in coefs)
-            r2, D2 = rotation_error(pk.rot(b, t), pk.rot(b, t + 1))
-            r1, D1 = rotation_error(pk.rot(b, t - 1), pk.rot(b, t))
-            w_rate = r2 / h2 - r1 / h1  # change of angular velocity (body frames), zero in free flight
-            dtarget = np.zeros((3, 3))  # d target / d v(t→t+1)
-            target = self.gravity
-            if self.planar:
-                target = np.zeros(3)
-                v = (pk.pos(b, t + 1) - pk.pos(b, t)) / h2
-                speed = float(np.linalg.norm(v[:2]))
-                if self.friction > 0 and speed > 1e-6:  # Coulomb: deceleration μ g against the motion
-                    u = v[:2] / speed
-                    target[:2] = -self.friction * 9.81 * u
-                    dtarget[:2, :2] = -self.friction * 9.81 * (np.eye(2) - np.outer(u, u)) / speed
-            values.extend([*(acc - target), *w_rate])
-            for k, c in coefs:
-                Jp, Jw = pk.jpos(b, k), pk.jang(b, k)
-                if Jp is None:
+        ts = np.asarray(self.slices[::6], dtype=int)  # (m,)
+        times = np.concatenate(([0.0], self.times))  # slice −1 (the prefix) at time 0
+        h1, h2 = times[ts + 1] - times[ts], times[ts + 2] - times[ts + 1]
+        hm = 0.5 * (h1 + h2)
+        c_prev, c_mid, c_next = 1.0 / (h1 * hm), -(1.0 / h1 + 1.0 / h2) / hm, 1.0 / (h2 * hm)
+        P = {k: pk.pos(b, k) for k in range(ts[0] - 1, ts[-1] + 2)} if len(ts) else {}
+        R = {k: pk.rot(b, k) for k in P}
+        Pm, P0, Pp = (np.array([P[t + o] for t in ts]) for o in (-1, 0, 1))  # (m, 3)
+        Rm, R0, Rp = (np.array([R[t + o] for t in ts]) for o in (-1, 0, 1))  # (m, 3, 3)
+        acc = c_prev[:, None] * Pm + c_mid[:, None] * P0 + c_next[:, None] * Pp
+        r2, D2 = rotation_errors(R0, Rp)
+        r1, D1 = rotation_errors(Rm, R0)
+        w_rate = r2 / h2[:, None] - r1 / h1[:, None]  # change of angular velocity (body frames), zero in free flight
+        target = np.broadcast_to(self.gravity, acc.shape).copy()
+        dtarget = np.zeros((len(ts), 3, 3))  # d target / d v(t→t+1)
+        if self.planar:
+            target[:] = 0.0
+            v = (Pp - P0) / h2[:, None]
+            speed = np.linalg.norm(v[:, :2], axis=1)
+            moving = (speed > 1e-6) if self.friction > 0 else np.zeros(len(ts), dtype=bool)
+            if moving.any():  # Coulomb: deceleration μ g against the motion
+                u = v[moving, :2] / speed[moving, None]
+                target[moving, :2] = -self.friction * 9.81 * u
+                dtarget[moving, :2, :2] = -self.friction * 9.81 * (np.eye(2) - u[:, :, None] * u[:, None, :]) \
+                    / speed[moving, None, None]
+        values = np.hstack((acc - target, w_rate)).ravel()
+        blocks = []
+        eye = np.eye(3)
+        for i, t in enumerate(ts):
+            for k, c, dv, Dw in ((t - 1, c_prev[i], 0.0, D1[i] / h1[i]),
+                                 (t, c_mid[i], -1.0 / h2[i], -D2[i] / h2[i] - D1[i] / h1[i]),
+                                 (t + 1, c_next[i], 1.0 / h2[i], D2[i] / h2[i])):
+                if k < 0:
                     continue
-                dv = {t + 1: 1.0 / h2, t: -1.0 / h2, t - 1: 0.0}[k]  # coefficient of p(k) in v(t→t+1)
-                Dw = {t + 1: D2 / h2, t: -D2 / h2 - D1 / h1, t - 1: D1 / h1}[k]
-                blocks.append((6 * i, pk.columns(k), self.scale * np.vstack(((c * np.eye(3) - dv * dtarget) @ Jp,
+                Jp, Jw = pk.jpos(b, k), pk.jang(b, k)
+                blocks.append((6 * i, pk.columns(k), self.scale * np.vstack(((c * eye - dv * dtarget[i]) @ Jp,
                                                                              Dw @ Jw))))
-        return self.scale * np.array(values), blocks
+        return self.scale * values, blocks
 
 
 @dataclass(repr=False)
@@ -339,25 +369,82 @@ class Impulse(Term):
 # --------------------------------------------------------------------------- collisions
 
 @dataclass(repr=False)
-class CollisionPenalty(Term):
-    """Sum over pairs of max(0, margin − d)² per slice as one cost row per (pair, slice) in `rows`."""
+class Collisions(Term):
+    """Every watched collision pair at its slices in one term, evaluated in one batch per mode tree.
 
-    pairs: list = field(default_factory=list)  # [(DistanceQuery, frame a, frame b)]
-    margin: float = 0.02
+    Rows (pair-major, `pair_slices[p]` for pair p): hard (kind "ineq") margin − d <= 0, or penalty
+    (kind "sos") max(0, margin − d). Broad phase: a row whose bounding spheres (centre in the frame's
+    coordinates, radius) are more than `broad` [m] apart takes the sphere gap |c_b − c_a| − r_a − r_b as
+    its distance, a lower bound of the true one (so conservative), with that gap's exact Jacobian, and
+    skips coal; `broad` must exceed the margin so that such rows are inactive. Other rows: one coal query
+    each, Jacobian n·(J_b(p_b) − J_a(p_a)) through the witness points."""
+
+    pairs: list = field(default_factory=list)  # [(frame a, frame b)]
+    pair_slices: list = field(default_factory=list)  # per pair, its slices
+    queries: list = field(default_factory=list)  # per pair, a kin.distance.DistanceQuery
+    spheres: np.ndarray = field(default_factory=lambda: np.zeros((0, 2, 4)))  # (P, 2, 4): (centre, radius) of a, b
+    margin: float = 0.002  # [m]
+    broad: float = 0.05  # [m]
+    _plans: dict = field(default_factory=dict)
+
+    def row_groups(self) -> list[tuple[tuple[str, ...], int, int]]:
+        ends = np.cumsum([len(s) for s in self.pair_slices])
+        return [(pair, int(e - len(s)), int(e)) for pair, s, e in zip(self.pairs, self.pair_slices, ends)]
+
+    def _plan(self, pk: PathKinematics) -> list:
+        """Per tree j: (j, rows (k,), pairs (k,), rows in the tree (k,), frames (K,), a and b in frames (k,))."""
+        key = id(pk.layout)
+        plan = self._plans.get(key)
+        if plan is None:
+            pair = np.repeat(np.arange(len(self.pairs)), [len(s) for s in self.pair_slices])
+            s = np.asarray(self.slices, dtype=int)
+            trees = pk.layout.tree_of[s] if len(s) else np.zeros(0, int)
+            plan = []
+            for j in np.unique(trees):
+                rows = np.nonzero(trees == j)[0]
+                p = pair[rows]
+                used = sorted({f for q in np.unique(p) for f in self.pairs[q]})
+                at = {f: i for i, f in enumerate(used)}
+                ia = np.array([at[self.pairs[q][0]] for q in p])
+                ib = np.array([at[self.pairs[q][1]] for q in p])
+                plan.append((int(j), rows, p, s[rows] - pk.layout.trees[j].first, used, ia, ib))
+            self._plans = {key: plan}
+        return plan
+
+    def _rows(self, pk: PathKinematics, jacobian: bool) -> tuple[np.ndarray, list[Block]]:
+        gap = np.empty(self.rows)  # margin − d
+        blocks: list[Block] = []
+        penalty = self.kind == "sos"
+        for j, rows, p, r, frames, ia, ib in self._plan(pk):
+            kin = pk.kins[j]
+            R, P = kin.rotation(frames), kin.position(frames)  # (S_j, K, 3, 3), (S_j, K, 3)
+            Ra, Rb, Pa, Pb = R[r, ia], R[r, ib], P[r, ia], P[r, ib]  # (k, 3, 3), (k, 3)
+            sa, sb = self.spheres[p, 0], self.spheres[p, 1]  # (k, 4)
+            pa = Pa + np.einsum("kij,kj->ki", Ra, sa[:, :3])
+            pb = Pb + np.einsum("kij,kj->ki", Rb, sb[:, :3])
+            diff = pb - pa
+            length = np.sqrt(np.einsum("ki,ki->k", diff, diff))
+            dist = length - sa[:, 3] - sb[:, 3]
+            normal = diff / np.maximum(length, 1e-12)[:, None]
+            for i in np.nonzero(dist <= self.broad)[0]:
+                hit = self.queries[p[i]](Ra[i], Pa[i], Rb[i], Pb[i])
+                dist[i], pa[i], pb[i], normal[i] = hit.distance, hit.point_a, hit.point_b, hit.normal
+            g = self.margin - dist
+            gap[rows] = g
+            if jacobian:
+                Jp, Jw = kin.jacobian_pos(frames), kin.jacobian_ang(frames)  # (S_j, K, 3, n_j)
+                J = (np.einsum("ki,kin->kn", normal, Jp[r, ib] - Jp[r, ia])
+                     - np.einsum("ki,kin->kn", _cross_rows(normal, pb - Pb), Jw[r, ib])
+                     + np.einsum("ki,kin->kn", _cross_rows(normal, pa - Pa), Jw[r, ia]))  # d distance
+                weight = np.where(g > 0, -self.scale, 0.0) if penalty else np.full(len(g), -self.scale)
+                blocks.append((rows, pk.layout.index[j][r], weight[:, None] * J))
+        return self.scale * (np.maximum(gap, 0.0) if penalty else gap), blocks
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
-        values, blocks = [], []
-        per_slice = len(self.pairs)
-        for i, s in enumerate(self.slices[::per_slice] if per_slice else ()):
-            for p, (query, a, b) in enumerate(self.pairs):
-                hit = query(*pk.rot_and_pos(a, s), *pk.rot_and_pos(b, s))
-                gap = self.margin - hit.distance
-                row = i * per_slice + p
-                if gap > 0:
-                    J = hit.normal @ (pk.jpoint(b, s, hit.point_b) - pk.jpoint(a, s, hit.point_a))
-                    values.append(gap)
-                    blocks.append((row, pk.columns(s), -self.scale * J[None]))
-                else:
-                    values.append(0.0)
-                    blocks.append((row, pk.columns(s), np.zeros((1, len(pk.columns(s))))))
-        return self.scale * np.array(values), blocks
+        return self._rows(pk, True)
+
+    def values(self, pk: PathKinematics) -> np.ndarray:
+        return self._rows(pk, False)[0]
+
+    def __repr__(self) -> str:
+        return f"Collisions({self.kind}: {len(self.pairs)} pairs, {self.rows} rows, margin {self.margin:g} m)"

@@ -32,17 +32,27 @@ class _Group:
     fold: np.ndarray = None  # raw entry -> unique entry
 
 
-def _raw_entries(group: _Group, blocks_per_term: list[list]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    rows, cols, data = [], [], []
+def _block_structure(group: _Group, blocks_per_term: list[list]) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column of every raw Jacobian entry, in the order `_block_data` lays out their values."""
+    rows, cols = [], []
     for off, blocks in zip(group.offsets, blocks_per_term):
         for row0, c, J in blocks:
+            if np.ndim(row0):  # rows with columns of their own: (k,), (k, c), (k, c)
+                rows.append(np.repeat(off + np.asarray(row0), c.shape[1]))
+                cols.append(np.asarray(c).ravel())
+                continue
             r = J.shape[0]
             rows.append(np.repeat(off + row0 + np.arange(r), len(c)))
             cols.append(np.tile(c, r))
-            data.append(J.ravel())
     if not rows:
-        return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
-    return np.concatenate(rows), np.concatenate(cols), np.concatenate(data)
+        return np.zeros(0, int), np.zeros(0, int)
+    return np.concatenate(rows), np.concatenate(cols)
+
+
+def _block_data(blocks_per_term: list[list]) -> np.ndarray:
+    """The raw Jacobian entries of every block, row-major per block (the structure is fixed)."""
+    data = [J.ravel() for blocks in blocks_per_term for _, _, J in blocks]
+    return np.concatenate(data) if data else np.zeros(0)
 
 
 class NLP:
@@ -68,9 +78,9 @@ class NLP:
 
     # -- structure ------------------------------------------------------------------------
     def _structure(self, x: np.ndarray) -> None:
-        ev = self._evaluate_raw(x)
-        for kind, group in self.groups.items():
-            rows, cols, _ = ev[kind][1]
+        pk = PathKinematics(self.layout, x)
+        for group in self.groups.values():
+            rows, cols = _block_structure(group, [term.evaluate(pk)[1] for term in group.terms])
             keys = rows.astype(np.int64) * self.n + cols
             unique, fold = np.unique(keys, return_inverse=True)
             group.rows, group.cols, group.fold = unique // self.n, unique % self.n, fold
@@ -102,7 +112,18 @@ class NLP:
                     raise AssertionError(f"{term!r} returned {len(v)} rows")  # pragma: no cover
                 values.append(v)
                 blocks.append(b)
-            out[kind] = (np.concatenate(values) if values else np.zeros(0), _raw_entries(group, blocks))
+            out[kind] = (np.concatenate(values) if values else np.zeros(0), _block_data(blocks))
+        return out
+
+    def values(self, x: np.ndarray) -> dict:
+        """{kind: values (m,)} at x without Jacobians (for trial points of a line search)."""
+        if self._cached_x is not None and np.array_equal(x, self._cached_x):
+            return {kind: v for kind, (v, _) in self._cached.items()}
+        pk = PathKinematics(self.layout, x)
+        out = {}
+        for kind, group in self.groups.items():
+            vs = [term.values(pk) for term in group.terms]
+            out[kind] = np.concatenate(vs) if vs else np.zeros(0)
         return out
 
     def evaluate(self, x: np.ndarray) -> dict:
@@ -112,7 +133,7 @@ class NLP:
         raw = self._evaluate_raw(x)
         out = {}
         for kind, group in self.groups.items():
-            values, (_, _, data) = raw[kind]
+            values, data = raw[kind]
             out[kind] = (values, np.bincount(group.fold, weights=data, minlength=len(group.rows)))
         self._cached_x, self._cached = x.copy(), out
         return out
@@ -172,10 +193,11 @@ class NLP:
             amount = np.abs(values) if kind == "eq" else np.maximum(values, 0.0)
             worst[kind] = float(amount.max(initial=0.0))
             for term, off in zip(group.terms, group.offsets):
-                part = amount[off: off + term.rows] / max(term.scale, 1e-12)
-                if part.size and part.max() > 0:
-                    i = int(np.argmax(part))
-                    found.append(Violation(term.name, term.frames, int(term.slices[i]), float(part[i])))
+                for frames, first, end in term.row_groups():
+                    part = amount[off + first: off + end] / max(term.scale, 1e-12)
+                    if part.size and part.max() > 0:
+                        i = int(np.argmax(part))
+                        found.append(Violation(term.name, frames, int(term.slices[first + i]), float(part[i])))
         found.sort(key=lambda v: -v.amount)
         return worst["eq"], worst["ineq"], found[:top]
 
