@@ -69,6 +69,7 @@ class Problem:
     nlp: NLP
     watched: frozenset = frozenset()  # collision pairs the NLP constrains
     entries: list = field(default_factory=list)
+    world: World | None = field(default=None, repr=False)  # keeps the coal geometries the terms query alive
 
     def __repr__(self) -> str:
         return f"Problem({self.grid!r}, {self.nlp!r})"
@@ -191,7 +192,7 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
     terms.extend(no_jumps)
     collision_terms = _collisions(world, layout, modes, entries, grid, settings, level, keep_pairs)
     terms.extend(collision_terms)
-    problem = Problem(grid, modes, layout, terms, NLP(layout, terms))
+    problem = Problem(grid, modes, layout, terms, NLP(layout, terms), world=world)
     problem.watched = frozenset(pair for t in collision_terms for pair in t.pairs)
     problem.entries = entries
     return problem
