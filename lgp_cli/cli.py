@@ -131,6 +131,8 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
 @click.option("--solutions", type=click.IntRange(1), default=1, show_default=True,
               help="Search: stop after this many path-feasible plans.")
 @click.option("--quiet", "-q", is_flag=True, help="Search: no progress lines.")
+@click.option("--workers", type=click.IntRange(1), default=None,
+              help="Search: bounds computed in parallel processes [default: the number of cores].")
 @click.option("--output", "-o", "outdir", type=click.Path(file_okay=False), default=None,
               help="Folder for plan.json, plan.txt and replay.html [default: lgp-out/SCENE-NAME].")
 @click.option("--level", type=click.Choice(LEVELS), default="path", show_default=True,
@@ -147,7 +149,7 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
 @click.option("--max-seconds", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
               help="Time limit per level.")
 def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, time_limit: float, solutions: int,
-          quiet: bool, outdir: str | None, level: str, collisions: str, steps: int,
+          quiet: bool, workers: int | None, outdir: str | None, level: str, collisions: str, steps: int,
           durations: tuple[str, ...], friction: float, tolerance: float, max_seconds: float) -> None:
     """Find and optimize plans: with --skeleton, that skeleton level by level (plan.json, plan.txt,
     replay.html in OUTDIR); without, a multi-bound tree search (OUTDIR/sol-K/..., summary.json,
@@ -177,7 +179,10 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
     options = SolverOptions(tolerance=tolerance, max_seconds=max_seconds)
     target = Path(outdir) if outdir else Path("lgp-out") / Path(scene).stem
     if skeleton_text is None:
-        _search(problem, scene, domain, target, settings, options, max_depth, time_limit, solutions, quiet)
+        import os
+
+        _search(problem, scene, domain, target, settings, options, max_depth, time_limit, solutions, quiet,
+                workers or os.cpu_count() or 1)
         return
     try:
         steps_taken = follow(problem.logic, problem.start, parse_decisions(skeleton_text))
@@ -206,7 +211,7 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
 
 
 def _search(problem: Problem, scene: str, domain: str, target, settings, options, max_depth: int,
-            time_limit: float, wanted: int, quiet: bool) -> None:
+            time_limit: float, wanted: int, quiet: bool, workers: int) -> None:
     """`lgp solve` without a skeleton: run the tree search and write what it found."""
     from .kin.world import World
     from .output.write import write_plan
@@ -221,7 +226,7 @@ def _search(problem: Problem, scene: str, domain: str, target, settings, options
 
     search = Search(problem.logic, problem.start, world, scene, domain,
                     SearchOptions(max_depth=max_depth, time_limit=time_limit, solutions=wanted, settings=settings,
-                                  solver=options), progress=None if quiet else progress)
+                                  solver=options, workers=workers), progress=None if quiet else progress)
     result = search.run()
     if interactive and not quiet:
         click.echo("", err=True)

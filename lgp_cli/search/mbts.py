@@ -3,8 +3,9 @@ pose bounds along the prefixes of goal skeletons, then the sequence and path lev
 promising goal nodes. An infeasible bound rules out the node's subtree and, through a learned
 (INFEASIBLE decision) fact, the same decision elsewhere below the point where its object last moved.
 
-Bounds are cached per skeleton prefix; the search is deterministic (queues are ordered by cost, then
-creation order).
+Bounds are cached per skeleton prefix and computed in parallel worker processes (`workers`); results
+are applied in submission order and queues are ordered by cost, then creation order, so the search is
+deterministic for a given worker count.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ class SearchOptions:
     solutions: int = 1  # stop after this many path-feasible plans
     settings: Settings = field(default_factory=Settings)
     solver: SolverOptions = field(default_factory=SolverOptions)
+    workers: int = 1  # bound computations in parallel processes (1: in this process)
 
 
 @dataclass
@@ -82,26 +84,20 @@ class Search:
         self._expand: deque[Node] = deque([self.root])
         self._pose: deque[Node] = deque()
         self._queued_pose: set[int] = set()
+        self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
         self._path: list = []
         self._start = 0.0
 
     # -- bounds --------------------------------------------------------------------------
     def _bound(self, node: Node, levels: tuple[str, ...]) -> Plan:
-        key = (node.skeleton(), levels[-1])
-        plan = self.cache.get(key)
+        """The levels of node's skeleton, optimized in this process (cached)."""
+        plan = self.cache.get((node.skeleton(), levels[-1]))
         if plan is None:
             steps = [n.step for n in node.path()]
             plan = optimize_skeleton(self.world, self.scene_path, self.domain_path, [str(s.decision) for s in steps],
                                      [s.geometry for s in steps], levels=levels, settings=self.options.settings,
                                      options=self.options.solver)
-            self.cache[key] = plan
-            for result in plan.levels:
-                node.results.setdefault(result.level, result)
-            level = levels[-1]
-            self.stats.computed[level] += 1
-            (self.stats.feasible if plan.feasible and plan.levels[-1].level == level
-             else self.stats.infeasible)[level] += 1
         return plan
 
     def _label_infeasible(self, node: Node, result: LevelResult) -> None:
@@ -156,66 +152,130 @@ class Search:
                 self._expand.append(child)
 
     # -- the loop ------------------------------------------------------------------------
-    def _pose_step(self) -> bool:
-        """One pose bound: of the first node on the queued node's path that has none (parents first)."""
-        while self._pose:
-            node = self._pose[0]
+    # -- the loop ------------------------------------------------------------------------
+    def _next_task(self) -> tuple[Node, tuple[str, ...]] | None:
+        """The next bound to compute, closest to a solution first: the cheapest path candidate, then
+        the cheapest sequence candidate, then pose bounds root-first along goal skeletons. Nodes
+        already being computed wait."""
+        for queue, levels in ((self._path, ("pose", "sequence", "path")), (self._seq, ("pose", "sequence"))):
+            waiting = []
+            try:
+                while queue:
+                    entry = heapq.heappop(queue)
+                    node = entry[2]
+                    if node.id in self._busy:
+                        waiting.append(entry)
+                    elif not node.infeasible:
+                        return node, levels
+            finally:
+                for entry in waiting:
+                    heapq.heappush(queue, entry)
+        for node in list(self._pose):
             if node.infeasible or "pose" in node.results:
-                self._pose.popleft()
+                self._pose.remove(node)
                 continue
             target = next(n for n in node.path() if "pose" not in n.results)
-            plan = self._bound(target, ("pose",))
-            result = plan.levels[-1]
-            if not result.feasible:
-                self._label_infeasible(target, result)
-            elif target.terminal:
-                heapq.heappush(self._seq, (result.cost, target.id, target))
-            return True
-        return False
+            if target.id not in self._busy:
+                return target, ("pose",)
+        return None
 
-    def _queue_step(self, queue: list, level: str, after: list | None) -> bool:
-        while queue:
-            _, _, node = heapq.heappop(queue)
-            if node.infeasible:
-                continue
-            levels = ("pose", "sequence") if level == "sequence" else ("pose", "sequence", "path")
-            plan = self._bound(node, levels)
-            result = plan.levels[-1]
-            if not (result.feasible and result.level == level):
-                self._label_infeasible(node, result)
-            elif after is not None:
-                heapq.heappush(after, (result.cost, node.id, node))
-            else:
-                self.solutions.append(Solution(plan, time.perf_counter() - self._start, node))
-            return True
-        return False
+    def _apply(self, node: Node, levels: tuple[str, ...], plan: Plan) -> None:
+        self.cache[(node.skeleton(), levels[-1])] = plan
+        for result in plan.levels:
+            node.results.setdefault(result.level, result)
+        level = levels[-1]
+        result = plan.levels[-1]
+        ok = result.feasible and result.level == level
+        self.stats.computed[level] += 1
+        (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
+        if node.infeasible:
+            return  # ruled out meanwhile by a learned fact
+        if not ok:
+            self._label_infeasible(node, result)
+        elif level == "pose":
+            if node.terminal:
+                heapq.heappush(self._seq, (result.cost, node.id, node))
+        elif level == "sequence":
+            heapq.heappush(self._path, (result.cost, node.id, node))
+        else:
+            self.solutions.append(Solution(plan, time.perf_counter() - self._start, node))
 
     def run(self) -> SearchResult:
         self._start = time.perf_counter()
-        last_report = 0.0
-        exhausted = False
-        while len(self.solutions) < self.options.solutions:
-            now = time.perf_counter() - self._start
-            self.stats.seconds = now
-            if now > self.options.time_limit:
-                break
-            worked = False
-            while self._expand and not worked:  # one symbolic expansion per round
-                node = self._expand.popleft()
-                if not node.infeasible:
-                    self._expand_node(node)
+        pool = None
+        if self.options.workers > 1:
+            from concurrent.futures import ProcessPoolExecutor
+
+            pool = ProcessPoolExecutor(self.options.workers, initializer=_worker_start,
+                                       initargs=(self.scene_path, self.domain_path, self.options))
+        inflight: deque = deque()
+        last_report, exhausted = 0.0, False
+        try:
+            while len(self.solutions) < self.options.solutions:
+                now = time.perf_counter() - self._start
+                self.stats.seconds = now
+                if now > self.options.time_limit:
+                    break
+                worked = False
+                while self._expand and not worked:  # one symbolic expansion per round
+                    node = self._expand.popleft()
+                    if not node.infeasible:
+                        self._expand_node(node)
+                        worked = True
+                while len(inflight) < max(self.options.workers, 1):
+                    task = self._next_task()
+                    if task is None:
+                        break
+                    node, levels = task
+                    self._busy.add(node.id)
+                    cached = self.cache.get((node.skeleton(), levels[-1]))
+                    if cached is not None or pool is None:
+                        inflight.append((node, levels, cached or self._bound(node, levels)))
+                    else:
+                        inflight.append((node, levels, pool.submit(_worker_bound, node.skeleton(), levels)))
+                if inflight:  # results are applied in submission order: deterministic per worker count
+                    node, levels, outcome = inflight.popleft()
+                    plan = outcome if isinstance(outcome, Plan) else outcome.result()
+                    self._busy.discard(node.id)
+                    self._apply(node, levels, plan)
                     worked = True
-            worked = self._pose_step() or worked
-            worked = self._queue_step(self._seq, "sequence", self._path) or worked
-            worked = self._queue_step(self._path, "path", None) or worked
-            if self.progress is not None and (now - last_report > 1.0 or not worked):
-                self.progress(self.stats.line(len(self.solutions), self.best_cost()))
-                last_report = now
-            if not worked:
-                exhausted = True
-                break
+                if self.progress is not None and (now - last_report > 1.0 or not worked):
+                    self.progress(self.stats.line(len(self.solutions), self.best_cost()))
+                    last_report = now
+                if not worked:
+                    exhausted = True
+                    break
+        finally:
+            if pool is not None:
+                pool.shutdown(wait=False, cancel_futures=True)
         self.stats.seconds = time.perf_counter() - self._start
         return SearchResult(self.root, sorted(self.solutions, key=lambda s: s.plan.cost), self.stats, exhausted)
 
     def best_cost(self) -> float | None:
         return min((s.plan.cost for s in self.solutions), default=None)
+
+
+# -- worker processes: each loads the problem once (a per-process context set by the initializer) ----
+_WORKER: dict = {}
+
+
+def _worker_start(scene_path: str, domain_path: str, options: SearchOptions) -> None:
+    from ..kin.memory import keep_freed_memory
+    from ..lang.domain import load_domain
+    from ..lang.scene import load_scene
+    from ..logic.problem import make_problem
+
+    keep_freed_memory()
+    scene = load_scene(scene_path)
+    problem = make_problem(scene, load_domain(domain_path))
+    _WORKER.update(problem=problem, world=World(scene), scene=scene_path, domain=domain_path, options=options)
+
+
+def _worker_bound(skeleton: tuple[str, ...], levels: tuple[str, ...]) -> Plan:
+    from ..logic.walk import follow, parse_decisions
+
+    problem, options = _WORKER["problem"], _WORKER["options"]
+    steps = follow(problem.logic, problem.start, parse_decisions(" ".join(skeleton)))
+    return optimize_skeleton(_WORKER["world"], _WORKER["scene"], _WORKER["domain"], [str(s.decision) for s in steps],
+                             [s.geometry for s in steps], levels=levels, settings=options.settings,
+                             options=options.solver)
