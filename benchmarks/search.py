@@ -1,0 +1,77 @@
+"""Search on the shipped tool-use problems: time to the first verified solution and the number of
+solutions within a time budget, medians over repeated runs; a Markdown table and a CSV file.
+
+    .venv/bin/python benchmarks/search.py [--runs 3] [--budget 60] [--problems 01,05] [--csv out.csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from machine import describe
+
+ROOT = Path(__file__).resolve().parent.parent
+LGP = [sys.executable, "-m", "lgp_cli.cli"]
+
+
+def one_run(problem: str, budget: float, depth: int) -> tuple[float | None, int]:
+    """(seconds to the first solution that `lgp verify` accepts or None, number of solutions)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out"
+        scene = ROOT / "scenes" / "tool_use" / f"problem-{problem}.g"
+        subprocess.run([*LGP, "solve", str(scene), str(ROOT / "domains" / "tool_use.g"), "--quiet",
+                        "--time-limit", str(budget), "--solutions", "100", "--max-depth", str(depth), "-o", str(out)],
+                       capture_output=True, text=True, cwd=ROOT)
+        summary_path = out / "summary.json"
+        if not summary_path.exists():
+            return None, 0
+        solutions = json.loads(summary_path.read_text())["solutions"]
+        first = None
+        for sol in solutions:
+            verified = subprocess.run([*LGP, "verify", str(out / sol["folder"] / "plan.json")], capture_output=True,
+                                      cwd=ROOT).returncode == 0
+            if verified and (first is None or sol["found_after"] < first):
+                first = sol["found_after"]
+        return first, len(solutions)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--budget", type=float, default=60.0, help="[s] per search")
+    parser.add_argument("--depth", type=int, default=4)
+    parser.add_argument("--problems", default="01,02,03,04,05,06,07,12,13,14")
+    parser.add_argument("--csv", default=None)
+    args = parser.parse_args()
+    print(f"machine: {describe()}; budget {args.budget:g} s, max depth {args.depth}, {args.runs} runs, "
+          f"{os.cpu_count()} workers\n")
+    print("| problem | median s to first verified solution | median solutions in budget | runs solved |")
+    print("|---|---|---|---|")
+    rows = []
+    for problem in args.problems.split(","):
+        start = time.perf_counter()
+        results = [one_run(problem, args.budget, args.depth) for _ in range(args.runs)]
+        firsts = [f for f, _ in results if f is not None]
+        median_first = f"{statistics.median(firsts):.1f}" if firsts else "-"
+        median_count = statistics.median(n for _, n in results)
+        print(f"| {problem} | {median_first} | {median_count:g} | {len(firsts)}/{args.runs} |")
+        rows.append({"problem": problem, "median_first_s": median_first, "median_solutions": median_count,
+                     "solved_runs": len(firsts), "runs": args.runs, "wall_s": time.perf_counter() - start})
+    if args.csv:
+        with open(args.csv, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+
+
+if __name__ == "__main__":
+    main()
