@@ -54,3 +54,36 @@ def test_an_action_that_does_not_apply_is_bad_input(tmp_path: Path):
     assert result.exit_code == 2
     assert "action 2 (grasp baxterR redBall) does not apply: (busy baxterR) holds" in result.output
     assert not (tmp_path / "x").exists()
+
+
+PUSH = "(grasp baxterR stick) (push stickTip redBall table1) (grasp baxterL redBall)"
+
+
+def test_problem_01_push_is_feasible_verified_and_the_ball_ends_in_the_left_gripper(tmp_path: Path):
+    import numpy as np
+
+    from lgp_cli.kin.fk import forward
+    from lgp_cli.kin.so3 import quat_to_matrix
+    from lgp_cli.kin.world import World
+    from lgp_cli.lang.scene import load_scene
+
+    out = tmp_path / "p01"
+    scene_path = SCENES / "tool_use" / "problem-01.g"
+    solved = run("solve", scene_path, DOMAINS / "tool_use.g", "--skeleton", PUSH, "-o", out)
+    assert solved.exit_code == 0, solved.output
+    doc = json.loads((out / "plan.json").read_text())
+    assert [lv["level"] for lv in doc["levels"]] == ["pose", "sequence", "path"]
+    assert all(lv["feasible"] and lv["max_eq"] <= 1e-3 and lv["max_ineq"] <= 1e-3 for lv in doc["levels"])
+    checked = run("verify", out / "plan.json")  # collisions at the slices and halfway between them
+    assert checked.exit_code == 0, checked.output
+    traj = doc["trajectory"]
+    last = [m for m in traj["modes"] if m["frame"] == "redBall"][-1]
+    assert (last["kind"], last["parent"], last["end"]) == ("stable", "baxterL", len(traj["times"]) - 1)
+    model = World(load_scene(scene_path)).model
+    q = model.q0.copy()
+    for name, value in zip(traj["joint_names"], traj["joints"][-1]):
+        q[model.block(name).start] = value
+    gripper = forward(model, q[None]).position("baxterL")[0]
+    ball = np.asarray(traj["objects"]["redBall"][-1])
+    inside = quat_to_matrix(ball[None, 3:])[0].T @ (gripper - ball[:3])  # in the ball's coordinates
+    assert np.abs(inside).max() <= 0.02 + 1e-3  # the gripper point inside the 4 cm ball

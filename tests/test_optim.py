@@ -177,3 +177,83 @@ def test_values_alone_agree_with_the_full_evaluation(push_path):
     alone = nlp.values(x + 0.0)
     for kind in ("sos", "eq", "ineq"):
         assert np.allclose(alone[kind], full[kind][0], atol=1e-9), kind
+
+
+@pytest.mark.parametrize("broad", [0.05, -np.inf])
+def test_midpoint_collisions_match_finite_differences_across_switches(push_path, broad: float):
+    from lgp_cli.optim.features import MidpointCollisions
+
+    layout = push_path.layout
+    (term,) = [t for t in push_path.terms if isinstance(t, MidpointCollisions)]
+    firsts = {s for iv in term.intervals for s in iv}
+    switches = {s for s in range(layout.grid.T - 1) if layout.tree_of[s] != layout.tree_of[s + 1]}
+    assert -1 in firsts and firsts & switches  # the start interval and one across a switch are covered
+    x = layout.x0 + 0.002 * np.random.default_rng(11).standard_normal(layout.n)
+    term.broad = broad
+    try:
+        values, J = _term_dense(term, layout, x)
+        h = 1e-6
+        fd = np.empty_like(J)
+        for i in range(layout.n):
+            e = np.zeros(layout.n)
+            e[i] = h
+            fd[:, i] = (_term_dense(term, layout, x + e)[0] - _term_dense(term, layout, x - e)[0]) / (2 * h)
+        tol = 1e-6 if broad < 0 else 1e-4  # coal's witness points converge to 1e-6 here
+        assert np.abs(J - fd).max() <= tol * max(1.0, np.abs(fd).max())
+    finally:
+        term.broad = 0.05
+        term._plans.clear()
+
+
+def test_midpoint_rows_are_the_pair_distance_at_the_averaged_configuration(push_path):
+    from lgp_cli.kin.fk import forward
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.features import MidpointCollisions
+
+    layout = push_path.layout
+    (term,) = [t for t in push_path.terms if isinstance(t, MidpointCollisions)]
+    x = layout.x0 + 0.01 * np.random.default_rng(2).standard_normal(layout.n)
+    values = term.values(PathKinematics(layout, x))
+    row = 0
+    for (a, b), iv, query in zip(term.pairs, term.intervals, term.queries):
+        for s in iv:
+            if s < 0 or layout.tree_of[s] != layout.tree_of[s + 1]:
+                row += 1
+                continue
+            j = layout.tree_of[s]
+            kin = forward(layout.trees[j].model, 0.5 * (x[layout.slice_columns(s)] + x[layout.slice_columns(s + 1)]))
+            d = query(kin.rotation(a)[0], kin.position(a)[0], kin.rotation(b)[0], kin.position(b)[0]).distance
+            assert values[row] >= term.margin - d - 1e-9  # the sphere gap is a lower bound of d
+            if d <= term.broad:
+                assert abs(values[row] - (term.margin - d)) <= 1e-6
+            row += 1
+    assert row == term.rows
+
+
+HIT_SLIDE = "(grasp baxterR stick1) (hitSlide stick1 redBall table1) (grasp baxterL redBall)"
+
+
+def test_impulse_rows_match_finite_differences():
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.features import Impulse
+
+    scene = load_scene(SCENES / "tool_use" / "problem-04.g")
+    logic = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    steps = follow(logic.logic, logic.start, parse_decisions(HIT_SLIDE))
+    world = World(scene)
+    entries = build_skeleton([s.geometry for s in steps])
+    problem = build_problem(world, entries, [s.decision.rule for s in steps], "path",
+                            Settings(steps=3, collisions="off"))
+    layout = problem.layout
+    (term,) = [t for t in problem.terms if isinstance(t, Impulse)]
+    x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
+    term.touch.evaluate(PathKinematics(layout, x))  # the witness point the direction rows start from
+    assert np.linalg.norm(term.touch.last_points[term.s]) > 0
+    values, J = _term_dense(term, layout, x)
+    h = 1e-6
+    fd = np.empty_like(J)
+    for i in range(layout.n):
+        e = np.zeros(layout.n)
+        e[i] = h
+        fd[:, i] = (_term_dense(term, layout, x + e)[0] - _term_dense(term, layout, x - e)[0]) / (2 * h)
+    assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max())

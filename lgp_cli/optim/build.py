@@ -26,6 +26,7 @@ from .features import (
     Homing,
     Impulse,
     Inside,
+    MidpointCollisions,
     NoJump,
     OnSurface,
     QuatNorm,
@@ -209,7 +210,74 @@ def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: S
         return {}
     intended = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
     near = _pairs_for_slices(world, problem.layout, intended, x, HARD_MARGIN * 0.5)
-    return {pair: slices[0] for pair, slices in near.items() if pair not in problem.watched}
+    missed = {pair: slices[0] for pair, slices in near.items() if pair not in problem.watched}
+    for pair, s in _midpoints_in_collision(world, problem.layout, intended, x).items():
+        missed.setdefault(pair, s)
+    return missed
+
+
+def _midpoints_in_collision(world: World, layout: Layout, intended: dict[int, set[frozenset]],
+                            x: np.ndarray) -> dict[tuple[str, str], int]:
+    """Pairs that penetrate (d < 0) halfway between two slices, with the first such slice s (the
+    midpoint of s and s + 1; s = −1 is the start configuration), interpolated as `lgp verify` does:
+    robot frames by forward kinematics of the averaged joints, every other frame by the mean of the
+    two world positions and the midpoint of the shorter arc between the two orientations. A pair is
+    left out where it is an intended contact at both slices or does not move in either."""
+    from ..kin.fk import forward
+    from ..kin.pairs import robot_of
+    from ..kin.so3 import matrix_to_quat, quat_to_matrix
+
+    T, nr, base = layout.grid.T, layout.n_robot, layout.base
+    if T < 1:
+        return {}
+    pk = PathKinematics(layout, x)
+    q = np.vstack((base.q0[:nr], layout.robot_joints(x)))  # (T + 1, nr): the start, then slices 0..T−1
+    Q = np.tile(base.q0, (T, 1))
+    Q[:, :nr] = 0.5 * (q[:-1] + q[1:])
+    robot = forward(base, Q)  # midpoint m between slices m − 1 and m
+    is_robot: dict[int, bool] = {}
+    poses: dict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = {}
+
+    def pose(shape, s: int) -> tuple[np.ndarray, np.ndarray]:
+        key = (shape.index, s)
+        hit = poses.get(key)
+        if hit is None:
+            if is_robot.setdefault(shape.index, robot_of(base, shape.index) is not None):
+                hit = robot.rotation(shape.frame)[s + 1], robot.position(shape.frame)[s + 1]
+            else:
+                qa, qb = (matrix_to_quat(pk.rot(shape.frame, k)[None])[0] for k in (s, s + 1))
+                qm = qa + (qb if np.dot(qa, qb) >= 0 else -qb)
+                hit = (quat_to_matrix((qm / np.linalg.norm(qm))[None])[0],
+                       0.5 * (pk.pos(shape.frame, s) + pk.pos(shape.frame, s + 1)))
+            poses[key] = hit
+        return hit
+
+    spheres: dict[int, tuple[np.ndarray, float]] = {}
+    queries: dict[tuple[str, str], DistanceQuery] = {}
+    out: dict[tuple[str, str], int] = {}
+    for s in range(-1, T - 1):
+        models = [layout.trees[layout.tree_of[k]].model for k in (max(s, 0), s + 1)]
+        both = intended[max(s, 0)] & intended[s + 1]
+        seen = set()
+        for model in models:
+            for a, b in world.pairs_for(model):
+                key = (a.frame, b.frame)
+                if key in out or key in seen or frozenset(key) in both:
+                    continue
+                seen.add(key)
+                if all(m.link_of[a.index] == m.n_links and m.link_of[b.index] == m.n_links for m in models):
+                    continue
+                (Ra, pa), (Rb, pb) = pose(a, s), pose(b, s)
+                for shape in (a, b):
+                    if shape.index not in spheres:
+                        spheres[shape.index] = bounding_sphere(shape.geometry)
+                (ca, ra), (cb, rb) = spheres[a.index], spheres[b.index]
+                if np.linalg.norm(pb + Rb @ cb - pa - Ra @ ca) - ra - rb > 0.01:
+                    continue
+                query = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
+                if query(Ra, pa, Rb, pb).distance < 0.0:
+                    out[key] = max(s, 0)
+    return out
 
 
 def _distance(world: World, frames: tuple[str, ...], slices: tuple[int, ...], name: str) -> Distance:
@@ -286,8 +354,18 @@ def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[Ske
     pair_slices = [tuple(watch[pair]) for pair in pairs]
     slices = tuple(s for ss in pair_slices for s in ss)
     if mode == "hard":
-        return [Collisions("collision", "ineq", (), slices, pairs=pairs, pair_slices=pair_slices, queries=queries,
-                           spheres=spheres, margin=HARD_MARGIN, broad=BROAD_PHASE)]
+        terms: list[Term] = [Collisions("collision", "ineq", (), slices, pairs=pairs, pair_slices=pair_slices,
+                                        queries=queries, spheres=spheres, margin=HARD_MARGIN, broad=BROAD_PHASE)]
+        # between slices: a pair watched at slice s is watched halfway to s − 1 and to s + 1
+        intervals = [sorted({m for s in ss for m in (s - 1, s) if m <= grid.T - 2}) for ss in pair_slices]
+        keep_p = [p for p, iv in enumerate(intervals) if iv]
+        if keep_p and grid.T > 1:
+            mid_slices = tuple(max(m, 0) for p in keep_p for m in intervals[p])
+            terms.append(MidpointCollisions("collision between slices", "ineq", (), mid_slices,
+                                            pairs=[pairs[p] for p in keep_p], queries=[queries[p] for p in keep_p],
+                                            spheres=spheres[keep_p], margin=HARD_MARGIN, broad=BROAD_PHASE,
+                                            intervals=[intervals[p] for p in keep_p]))
+        return terms
     return [Collisions("collision", "sos", (), slices, scale=10.0, pairs=pairs, pair_slices=pair_slices,
                        queries=queries, spheres=spheres, margin=PENALTY_MARGIN, broad=PENALTY_MARGIN)]
 

@@ -201,6 +201,7 @@ class Distance(Term):
     target: float = 0.0
     as_margin: bool = False  # True: rows margin − d <= 0 with target as margin
     last_normals: dict = field(default_factory=dict)  # slice -> a-to-b unit normal at the last evaluation
+    last_points: dict = field(default_factory=dict)  # slice -> a's witness point in a's coordinates, likewise
 
     def _rows(self, pk: PathKinematics, jacobian: bool) -> tuple[np.ndarray, list[Block]]:
         """One coal query per slice; the Jacobians n·(J_b(p_b) − J_a(p_a)) batched per mode tree, using
@@ -217,6 +218,7 @@ class Distance(Term):
                 hit = self.query(Ra[i], Pa[i], Rb[i], Pb[i])
                 dist[w], pa[w], pb[w], normal[w] = hit.distance, hit.point_a, hit.point_b, hit.normal
                 self.last_normals[self.slices[w]] = hit.normal
+                self.last_points[self.slices[w]] = Ra[i].T @ (hit.point_a - Pa[i])
             if jacobian:
                 n = normal[where]
                 J = (np.einsum("ki,kin->kn", n, pk.tree_array("jpos", b, j)[r] - pk.tree_array("jpos", a, j)[r])
@@ -332,13 +334,16 @@ class Flight(Term):
 
 @dataclass(repr=False)
 class Impulse(Term):
-    """A hit at slice s: m_A Δv_A + m_B Δv_B = 0 (3 rows) and Δv_B along the contact normal n from A to
-    B (3 rows: Δv_B − n (n·Δv_B)); Δv = v(s→s+1) − v(s−1→s). The normal is held fixed in the Jacobian."""
+    """A hit at slice s: m_A Δv_A + m_B Δv_B = 0 (3 rows) and Δv_B along the contact direction (3 rows
+    u × Δv_B, rank 2), u = (p_B − w)/|p_B − w| from A's witness point w to B's origin; Δv = v(s→s+1) −
+    v(s−1→s). w is a point fixed on A (its coordinates in A's frame from the touch term's last
+    evaluation), so the rows are smooth functions of x with exact Jacobians; at a touch of a rounded
+    B, u is the contact normal."""
 
     times: np.ndarray = field(default_factory=lambda: np.zeros(0))
     masses: tuple[float, float] = (1.0, 1.0)
     s: int = 0
-    touch: Distance | None = None  # supplies the normal of the contact at slice s
+    touch: Distance | None = None  # supplies A's witness point of the contact at slice s
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         a, b = self.frames
@@ -350,23 +355,56 @@ class Impulse(Term):
         def dv(f: str) -> np.ndarray:
             return sum(c * pk.pos(f, k) for k, c in coef.items())
 
-        n = self.touch.last_normals.get(s) if self.touch is not None else None
-        if n is None:
-            n = np.zeros(3)
-        P = np.eye(3) - np.outer(n, n)
+        local = self.touch.last_points.get(s) if self.touch is not None else None
+        if local is None:
+            local = np.zeros(3)
+        w = pk.pos(a, s) + pk.rot(a, s) @ local
+        r = pk.pos(b, s) - w
+        length = max(float(np.linalg.norm(r)), 1e-9)
+        u = r / length
         ma, mb = self.masses
         dva, dvb = dv(a), dv(b)
-        values = np.concatenate((ma * dva + mb * dvb, P @ dvb))
+        values = np.concatenate((ma * dva + mb * dvb, _cross_rows(u[None], dvb[None])[0]))
         blocks = []
         for k, c in coef.items():
             Ja, Jb = pk.jpos(a, k), pk.jpos(b, k)
             if Ja is None:
                 continue
-            blocks.append((0, pk.columns(k), self.scale * c * np.vstack((ma * Ja + mb * Jb, P @ Jb))))
+            blocks.append((0, pk.columns(k), self.scale * c * np.vstack((ma * Ja + mb * Jb, _skew(u) @ Jb))))
+        # d(u × Δv_B) = −[Δv_B]× du, du = (I − u uᵀ)/|r| (J_b − J_w) at slice s
+        Jr = pk.jpos(b, s) - pk.jpoint(a, s, w)
+        du = (np.eye(3) - np.outer(u, u)) @ Jr / length
+        blocks.append((3, pk.columns(s), -self.scale * _skew(dvb) @ du))
         return self.scale * values, blocks
 
 
 # --------------------------------------------------------------------------- collisions
+
+def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.ndarray, ib: np.ndarray,
+               jacobian: bool) -> tuple[np.ndarray, np.ndarray | None]:
+    """margin − d (k,) of pairs p at rows r of `kin`, and d(margin − d)/dq (k, n) w.r.t. kin's
+    configuration (None without `jacobian`)."""
+    R, P = kin.rotation(frames), kin.position(frames)  # (S_j, K, 3, 3), (S_j, K, 3)
+    Ra, Rb, Pa, Pb = R[r, ia], R[r, ib], P[r, ia], P[r, ib]  # (k, 3, 3), (k, 3)
+    sa, sb = term.spheres[p, 0], term.spheres[p, 1]  # (k, 4)
+    pa = Pa + np.einsum("kij,kj->ki", Ra, sa[:, :3])
+    pb = Pb + np.einsum("kij,kj->ki", Rb, sb[:, :3])
+    diff = pb - pa
+    length = np.sqrt(np.einsum("ki,ki->k", diff, diff))
+    dist = length - sa[:, 3] - sb[:, 3]
+    normal = diff / np.maximum(length, 1e-12)[:, None]
+    for i in np.nonzero(dist <= term.broad)[0]:
+        hit = term.queries[p[i]](Ra[i], Pa[i], Rb[i], Pb[i])
+        dist[i], pa[i], pb[i], normal[i] = hit.distance, hit.point_a, hit.point_b, hit.normal
+    g = term.margin - dist
+    if not jacobian:
+        return g, None
+    Jp, Jw = kin.jacobian_pos(frames), kin.jacobian_ang(frames)  # (S_j, K, 3, n_j)
+    J = (np.einsum("ki,kin->kn", normal, Jp[r, ib] - Jp[r, ia])
+         - np.einsum("ki,kin->kn", _cross_rows(normal, pb - Pb), Jw[r, ib])
+         + np.einsum("ki,kin->kn", _cross_rows(normal, pa - Pa), Jw[r, ia]))  # d distance
+    return g, -J
+
 
 @dataclass(repr=False)
 class Collisions(Term):
@@ -416,27 +454,10 @@ class Collisions(Term):
         blocks: list[Block] = []
         penalty = self.kind == "sos"
         for j, rows, p, r, frames, ia, ib in self._plan(pk):
-            kin = pk.kins[j]
-            R, P = kin.rotation(frames), kin.position(frames)  # (S_j, K, 3, 3), (S_j, K, 3)
-            Ra, Rb, Pa, Pb = R[r, ia], R[r, ib], P[r, ia], P[r, ib]  # (k, 3, 3), (k, 3)
-            sa, sb = self.spheres[p, 0], self.spheres[p, 1]  # (k, 4)
-            pa = Pa + np.einsum("kij,kj->ki", Ra, sa[:, :3])
-            pb = Pb + np.einsum("kij,kj->ki", Rb, sb[:, :3])
-            diff = pb - pa
-            length = np.sqrt(np.einsum("ki,ki->k", diff, diff))
-            dist = length - sa[:, 3] - sb[:, 3]
-            normal = diff / np.maximum(length, 1e-12)[:, None]
-            for i in np.nonzero(dist <= self.broad)[0]:
-                hit = self.queries[p[i]](Ra[i], Pa[i], Rb[i], Pb[i])
-                dist[i], pa[i], pb[i], normal[i] = hit.distance, hit.point_a, hit.point_b, hit.normal
-            g = self.margin - dist
+            g, J = _pair_gaps(self, pk.kins[j], r, p, frames, ia, ib, jacobian)
             gap[rows] = g
             if jacobian:
-                Jp, Jw = kin.jacobian_pos(frames), kin.jacobian_ang(frames)  # (S_j, K, 3, n_j)
-                J = (np.einsum("ki,kin->kn", normal, Jp[r, ib] - Jp[r, ia])
-                     - np.einsum("ki,kin->kn", _cross_rows(normal, pb - Pb), Jw[r, ib])
-                     + np.einsum("ki,kin->kn", _cross_rows(normal, pa - Pa), Jw[r, ia]))  # d distance
-                weight = np.where(g > 0, -self.scale, 0.0) if penalty else np.full(len(g), -self.scale)
+                weight = np.where(g > 0, self.scale, 0.0) if penalty else np.full(len(g), self.scale)
                 blocks.append((rows, pk.layout.index[j][r], weight[:, None] * J))
         return self.scale * (np.maximum(gap, 0.0) if penalty else gap), blocks
 
@@ -448,3 +469,86 @@ class Collisions(Term):
 
     def __repr__(self) -> str:
         return f"Collisions({self.kind}: {len(self.pairs)} pairs, {self.rows} rows, margin {self.margin:g} m)"
+
+
+@dataclass(repr=False)
+class MidpointCollisions(Term):
+    """Collision pairs halfway between consecutive slices s and s + 1 (hard: margin − d <= 0), so that
+    nothing passes through an obstacle between two slices where both are clear.
+
+    The midpoint configuration is the average of the two slices' configurations, in slice s's tree:
+    within one tree x[index[s]] and x[index[s + 1]]; across a switch at s + 1 the world just before it
+    (slice s's tree with slice s + 1's robot joints, `Layout.before_switch`), which a NoJump makes
+    equal to slice s + 1's world; for s = −1 the start configuration and slice 0. Robot frames are then
+    exactly where joint-linear interpolation puts them; objects held in one tree move with the hand (a
+    second-order difference from a lerp of their world poses, which `collisions_missed` checks).
+    Jacobian: half of the midpoint's configuration Jacobian on each slice's columns (none for the
+    start). `slices` holds s for each row (pair-major as in Collisions; s = −1 reported as 0)."""
+
+    pairs: list = field(default_factory=list)  # [(frame a, frame b)]
+    intervals: list = field(default_factory=list)  # per pair, its first slices s (−1 .. T − 2)
+    queries: list = field(default_factory=list)  # per pair, a kin.distance.DistanceQuery
+    spheres: np.ndarray = field(default_factory=lambda: np.zeros((0, 2, 4)))  # as in Collisions
+    margin: float = 0.002  # [m]
+    broad: float = 0.05  # [m]
+    _plans: dict = field(default_factory=dict)
+
+    def row_groups(self) -> list[tuple[tuple[str, ...], int, int]]:
+        ends = np.cumsum([len(s) for s in self.intervals])
+        return [(pair, int(e - len(s)), int(e)) for pair, s, e in zip(self.pairs, self.intervals, ends)]
+
+    def _plan(self, pk: PathKinematics) -> list:
+        """Per tree j of slice s: (j, rows, pairs, midpoints (k,), frames, ia, ib, start columns (M, n_j),
+        end columns (M, n_j), start weights (M,)) with midpoint m between start and end columns."""
+        key = id(pk.layout)
+        plan = self._plans.get(key)
+        if plan is None:
+            layout = pk.layout
+            pair = np.repeat(np.arange(len(self.pairs)), [len(s) for s in self.intervals])
+            first = np.array([s for ss in self.intervals for s in ss], dtype=int)
+            trees = layout.tree_of[np.maximum(first, 0)] if len(first) else np.zeros(0, int)
+            plan = []
+            for j in np.unique(trees):
+                rows = np.nonzero(trees == j)[0]
+                mids = sorted(set(first[rows].tolist()))
+                at_mid = {s: m for m, s in enumerate(mids)}
+                ca, cb, wa = [], [], []
+                for s in mids:
+                    end = layout.slice_columns(s + 1) if layout.tree_of[s + 1] == j else layout.before_switch(s + 1)[1]
+                    cb.append(end)
+                    ca.append(end if s < 0 else layout.slice_columns(s))
+                    wa.append(0.0 if s < 0 else 1.0)
+                p = pair[rows]
+                used = sorted({f for q in np.unique(p) for f in self.pairs[q]})
+                at = {f: i for i, f in enumerate(used)}
+                ia = np.array([at[self.pairs[q][0]] for q in p])
+                ib = np.array([at[self.pairs[q][1]] for q in p])
+                m = np.array([at_mid[s] for s in first[rows]])
+                plan.append((int(j), rows, p, m, used, ia, ib, np.array(ca), np.array(cb), np.array(wa)))
+            self._plans = {key: plan}
+        return plan
+
+    def _rows(self, pk: PathKinematics, jacobian: bool) -> tuple[np.ndarray, list[Block]]:
+        from ..kin.fk import forward
+
+        gap = np.empty(self.rows)
+        blocks: list[Block] = []
+        for j, rows, p, m, frames, ia, ib, ca, cb, wa in self._plan(pk):
+            model = pk.layout.trees[j].model
+            start = np.where(wa[:, None] > 0, pk.x[ca], model.q0[None])  # s = −1: the start configuration
+            kin = forward(model, 0.5 * (start + pk.x[cb]))
+            g, J = _pair_gaps(self, kin, m, p, frames, ia, ib, jacobian)
+            gap[rows] = g
+            if jacobian:
+                half = 0.5 * self.scale * J
+                blocks.append((rows, np.hstack((ca[m], cb[m])), np.hstack((wa[m, None] * half, half))))
+        return self.scale * gap, blocks
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        return self._rows(pk, True)
+
+    def values(self, pk: PathKinematics) -> np.ndarray:
+        return self._rows(pk, False)[0]
+
+    def __repr__(self) -> str:
+        return f"MidpointCollisions({len(self.pairs)} pairs, {self.rows} rows, margin {self.margin:g} m)"
