@@ -159,6 +159,13 @@ class QuatNorm(Term):
 
 # --------------------------------------------------------------------------- geometry at a slice
 
+def _position_in(pk: PathKinematics, point: str, frame: str, s: int) -> tuple[np.ndarray, np.ndarray]:
+    """The origin of `point` in `frame`'s coordinates at slice s, Rᵀ(p − p_frame) (3,), and its Jacobian (3, n)."""
+    R, p_frame = pk.rot(frame, s), pk.pos(frame, s)
+    d = pk.pos(point, s) - p_frame
+    return R.T @ d, R.T @ (pk.jpos(point, s) - pk.jpos(frame, s) + _skew(d) @ pk.jang(frame, s))
+
+
 @dataclass(repr=False)
 class Inside(Term):
     """The origin of gripper G lies inside object B's box: ±p_i − (half_i − margin) <= 0, p = G in B."""
@@ -168,10 +175,7 @@ class Inside(Term):
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         g, b = self.frames
-        R, p_b = pk.rot(b, self.s), pk.pos(b, self.s)
-        d = pk.pos(g, self.s) - p_b
-        p = R.T @ d
-        J = R.T @ (pk.jpos(g, self.s) - pk.jpos(b, self.s) + _skew(d) @ pk.jang(b, self.s))
+        p, J = _position_in(pk, g, b, self.s)
         value = self.scale * np.concatenate((p - self.half, -p - self.half))
         return value, [(0, pk.columns(self.s), self.scale * np.vstack((J, -J)))]
 
@@ -185,10 +189,8 @@ class Above(Term):
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         b, t = self.frames
-        R, p_t = pk.rot(t, self.s), pk.pos(t, self.s)
-        d = pk.pos(b, self.s) - p_t
-        p = (R.T @ d)[:2]
-        J = (R.T @ (pk.jpos(b, self.s) - pk.jpos(t, self.s) + _skew(d) @ pk.jang(t, self.s)))[:2]
+        p, J = _position_in(pk, b, t, self.s)
+        p, J = p[:2], J[:2]
         value = self.scale * np.concatenate((p - self.half, -p - self.half))
         return value, [(0, pk.columns(self.s), self.scale * np.vstack((J, -J)))]
 
