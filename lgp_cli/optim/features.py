@@ -32,11 +32,6 @@ def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]), axis=1)
 
 
-def _vee(M: np.ndarray) -> np.ndarray:
-    """The rotation vector of a near-identity rotation matrix (small-angle log map)."""
-    return 0.5 * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]])
-
-
 def rotation_error(Ra: np.ndarray, Rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """r = sin(θ/2)·axis of the rotation from a to b (in a's frame; zero only when they agree) and
     D (3, 3) with dr = D (ω_b − ω_a) for world angular velocities ω. From the relative quaternion
