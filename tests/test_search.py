@@ -71,3 +71,21 @@ def test_problem_05_search_finds_a_verified_plan_into_the_bucket(tmp_path: Path)
     assert checked.exit_code == 0, checked.output
     tree = json.loads((out / "tree.json").read_text())
     assert len(tree["nodes"]) == summary["stats"]["nodes"]
+
+
+def test_learned_infeasibility_is_forgotten_below_a_decision_that_moves_the_object():
+    scene = load_scene(SCENES / "tool_use" / "problem-01.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p01", "tool_use",
+                    SearchOptions(max_depth=3, time_limit=60, settings=Settings(collisions="off")))
+    search._expand_node(search.root)
+    grasp_ball = next(c for c in search.root.children if c.decision == "(grasp baxterL redBall)")
+    plan = search._bound(grasp_ball, ("pose",))
+    assert not plan.feasible  # out of reach
+    search._label_infeasible(grasp_ball, plan.levels[-1])
+    stick = next(c for c in search.root.children if c.decision == "(grasp baxterR stick)")
+    search._expand_node(stick)
+    assert "(grasp baxterL redBall)" not in {c.decision for c in stick.children}  # the ball has not moved
+    push = next(c for c in stick.children if c.decision == "(push stickTip redBall table1)")
+    search._expand_node(push)
+    assert "(grasp baxterL redBall)" in {c.decision for c in push.children}  # pushed: worth trying again

@@ -114,10 +114,19 @@ class Search:
         branch = branch or self.root
         self.learned.append((branch, fact))
         self.stats.learned += 1
-        for n in branch.subtree():  # the same decision elsewhere below the branch point
-            if n.step is not None and n.step.decision == decision and not n.infeasible:
+        for n in branch.subtree():  # the same decision elsewhere below the branch point, while it holds
+            if n.step is not None and n.step.decision == decision and not n.infeasible \
+                    and n.parent is not None and self._still_holds(branch, n.parent, fact):
                 for m in n.subtree():
                     m.infeasible, m.why = True, f"learned: {' '.join(fact)}"
+
+    def _still_holds(self, branch: Node, node: Node, fact: tuple[str, ...]) -> bool:
+        """Whether a fact learned at `branch` still holds in `node`'s state: no decision between them
+        moved the object (its block(...) marker would reset the knowledge)."""
+        path = node.path()
+        ids = [n.id for n in path]
+        after = path[ids.index(branch.id) + 1:] if branch.id in ids else path
+        return not any(self._blocks(m.state, fact) for m in after)
 
     def _blocks(self, state: State, fact: tuple[str, ...]) -> bool:
         """Whether `state` carries block(INFEASIBLE R ...) matching fact (ANY as wildcard)."""
@@ -136,7 +145,7 @@ class Search:
         self.stats.expanded += 1
         state = node.state
         ancestors = {id(n) for n in node.path()} | {id(self.root)}
-        extra = [self.logic.atom(f) for b, f in self.learned if id(b) in ancestors]
+        extra = [self.logic.atom(f) for b, f in self.learned if id(b) in ancestors and self._still_holds(b, node, f)]
         if extra:
             state = self.logic.with_facts(state, extra)
         for succ in self.logic.successors(state):
