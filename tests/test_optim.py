@@ -235,7 +235,7 @@ HIT_SLIDE = "(grasp baxterR stick1) (hitSlide stick1 redBall table1) (grasp baxt
 
 def test_impulse_rows_match_finite_differences():
     from lgp_cli.optim.evaluation import PathKinematics
-    from lgp_cli.optim.features import Impulse
+    from lgp_cli.optim.features import Impulse, ImpulseSign
 
     scene = load_scene(SCENES / "tool_use" / "problem-04.g")
     logic = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
@@ -246,14 +246,16 @@ def test_impulse_rows_match_finite_differences():
                             Settings(steps=3, collisions="off"))
     layout = problem.layout
     (term,) = [t for t in problem.terms if isinstance(t, Impulse)]
+    (sign,) = [t for t in problem.terms if isinstance(t, ImpulseSign)]
     x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
     term.touch.evaluate(PathKinematics(layout, x))  # the witness point the direction rows start from
     assert np.linalg.norm(term.touch.last_points[term.s]) > 0
-    values, J = _term_dense(term, layout, x)
     h = 1e-6
-    fd = np.empty_like(J)
-    for i in range(layout.n):
-        e = np.zeros(layout.n)
-        e[i] = h
-        fd[:, i] = (_term_dense(term, layout, x + e)[0] - _term_dense(term, layout, x - e)[0]) / (2 * h)
-    assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max())
+    for checked in (term, sign):
+        values, J = _term_dense(checked, layout, x)
+        fd = np.empty_like(J)
+        for i in range(layout.n):
+            e = np.zeros(layout.n)
+            e[i] = h
+            fd[:, i] = (_term_dense(checked, layout, x + e)[0] - _term_dense(checked, layout, x - e)[0]) / (2 * h)
+        assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max()), checked

@@ -25,6 +25,7 @@ from .features import (
     Flight,
     Homing,
     Impulse,
+    ImpulseSign,
     Inside,
     MidpointCollisions,
     NoJump,
@@ -315,8 +316,9 @@ def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: 
                 hits[(e.frames[1], s)] = e
                 touch = touches.get((*e.frames, s))
                 masses = (_mass(world, e.frames[0]), _mass(world, e.frames[1]))
-                out.append(Impulse("impulse", "eq", e.frames, (s,) * 6, times=grid.times, masses=masses, s=s,
-                                   touch=touch))
+                impulse = Impulse("impulse", "eq", e.frames, (s,) * 6, times=grid.times, masses=masses, s=s,
+                                  touch=touch)
+                out.extend((impulse, ImpulseSign("impulse sign", "ineq", e.frames, (s,), impulse=impulse)))
     gravity = np.array([0.0, 0.0, -settings.gravity]) if settings.gravity != 9.81 else GRAVITY
     for seg in modes.segments:
         if seg.kind not in DYNAMIC_KINDS:

@@ -375,6 +375,32 @@ class Impulse(Term):
         return self.scale * values, blocks
 
 
+@dataclass(repr=False)
+class ImpulseSign(Term):
+    """A hit pushes, never pulls: −u · Δv_B <= 0 with u and Δv_B as in `Impulse` (same exact Jacobian)."""
+
+    impulse: Impulse | None = None
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        imp = self.impulse
+        a, b = imp.frames
+        s = imp.s
+        h1 = imp.times[s] - (imp.times[s - 1] if s >= 1 else 0.0)
+        h2 = imp.times[s + 1] - imp.times[s]
+        coef = {s + 1: 1.0 / h2, s: -1.0 / h2 - 1.0 / h1, s - 1: 1.0 / h1}
+        dvb = sum(c * pk.pos(b, k) for k, c in coef.items())
+        local = imp.touch.last_points.get(s) if imp.touch is not None else None
+        w = pk.pos(a, s) + pk.rot(a, s) @ (np.zeros(3) if local is None else local)
+        r = pk.pos(b, s) - w
+        length = max(float(np.linalg.norm(r)), 1e-9)
+        u = r / length
+        blocks = [(0, pk.columns(k), -self.scale * c * (u @ pk.jpos(b, k))[None])
+                  for k, c in coef.items() if pk.jpos(b, k) is not None]
+        du = (np.eye(3) - np.outer(u, u)) @ (pk.jpos(b, s) - pk.jpoint(a, s, w)) / length
+        blocks.append((0, pk.columns(s), -self.scale * (dvb @ du)[None]))
+        return -self.scale * np.array([u @ dvb]), blocks
+
+
 # --------------------------------------------------------------------------- collisions
 
 def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.ndarray, ib: np.ndarray,
