@@ -20,12 +20,16 @@ from lgp_cli.optim.solve import optimize_skeleton
 THROW = "(grasp baxterL blueBall) (throw baxterL blueBall) (place3 blueBall bucket)"
 
 
+def world_and_steps(problem_file: str, skeleton: str) -> tuple[World, list]:
+    """A shipped problem's World and the logic steps of a skeleton in it."""
+    scene = load_scene(SCENES / "tool_use" / problem_file)
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    return World(scene), follow(problem.logic, problem.start, parse_decisions(skeleton))
+
+
 @pytest.fixture(scope="module")
 def throw_setup():
-    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
-    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
-    steps = follow(problem.logic, problem.start, parse_decisions(THROW))
-    return World(scene), steps
+    return world_and_steps("problem-05.g", THROW)
 
 
 def _dense(nlp, kind: str, x: np.ndarray):
@@ -103,15 +107,10 @@ PUSH = "(grasp baxterR stick) (push stickTip redBall table1) (grasp baxterL redB
 
 @pytest.fixture(scope="module")
 def push_path():
-    scene = load_scene(SCENES / "tool_use" / "problem-01.g")
-    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
-    steps = follow(problem.logic, problem.start, parse_decisions(PUSH))
-    world = World(scene)
+    world, steps = world_and_steps("problem-01.g", PUSH)
     entries = build_skeleton([s.geometry for s in steps])
-    problem = build_problem(world, entries, [s.decision.rule for s in steps], "path",
-                            Settings(steps=2, collisions="hard"))
-    problem.world = world  # coal's queries point into the world's geometries: keep it alive
-    return problem
+    return build_problem(world, entries, [s.decision.rule for s in steps], "path",
+                         Settings(steps=2, collisions="hard"))  # the problem keeps its World alive
 
 
 def _term_dense(term, layout, x):
@@ -237,10 +236,7 @@ def test_impulse_rows_match_finite_differences():
     from lgp_cli.optim.evaluation import PathKinematics
     from lgp_cli.optim.features import Impulse, ImpulseSign
 
-    scene = load_scene(SCENES / "tool_use" / "problem-04.g")
-    logic = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
-    steps = follow(logic.logic, logic.start, parse_decisions(HIT_SLIDE))
-    world = World(scene)
+    world, steps = world_and_steps("problem-04.g", HIT_SLIDE)
     entries = build_skeleton([s.geometry for s in steps])
     problem = build_problem(world, entries, [s.decision.rule for s in steps], "path",
                             Settings(steps=3, collisions="off"))

@@ -33,17 +33,24 @@ def test_an_out_of_reach_goal_is_exhausted_with_a_report(tmp_path: Path):
     assert summary["solutions"] == [] and summary["stats"]["exhausted"]
 
 
-def test_an_infeasible_decision_is_learned_and_pruned_elsewhere():
+def search_with_an_unreachable_grasp(gripper: str, depth: int) -> Search:
+    """Problem 01 with the root expanded and `(grasp GRIPPER redBall)` found infeasible and learned."""
     scene = load_scene(SCENES / "tool_use" / "problem-01.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
     search = Search(problem.logic, problem.start, World(scene), "p01", "tool_use",
-                    SearchOptions(max_depth=2, time_limit=60, settings=Settings(collisions="off")))
+                    SearchOptions(max_depth=depth, time_limit=60, settings=Settings(collisions="off")))
     search._expand_node(search.root)
-    grasp_ball = next(c for c in search.root.children if c.decision == "(grasp baxterR redBall)")
+    grasp_ball = next(c for c in search.root.children if c.decision == f"(grasp {gripper} redBall)")
     plan = search._bound(grasp_ball, ("pose",))
-    assert not plan.feasible
+    assert not plan.feasible  # out of reach
     search._label_infeasible(grasp_ball, plan.levels[-1])
-    assert grasp_ball.infeasible and search.stats.learned == 1
+    assert grasp_ball.infeasible
+    return search
+
+
+def test_an_infeasible_decision_is_learned_and_pruned_elsewhere():
+    search = search_with_an_unreachable_grasp("baxterR", depth=2)
+    assert search.stats.learned == 1
     # below another first decision that does not move the ball, the same grasp is not offered again
     stick = next(c for c in search.root.children if c.decision == "(grasp baxterL stick)")
     search._expand_node(stick)
@@ -74,15 +81,7 @@ def test_problem_05_search_finds_a_verified_plan_into_the_bucket(tmp_path: Path)
 
 
 def test_learned_infeasibility_is_forgotten_below_a_decision_that_moves_the_object():
-    scene = load_scene(SCENES / "tool_use" / "problem-01.g")
-    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
-    search = Search(problem.logic, problem.start, World(scene), "p01", "tool_use",
-                    SearchOptions(max_depth=3, time_limit=60, settings=Settings(collisions="off")))
-    search._expand_node(search.root)
-    grasp_ball = next(c for c in search.root.children if c.decision == "(grasp baxterL redBall)")
-    plan = search._bound(grasp_ball, ("pose",))
-    assert not plan.feasible  # out of reach
-    search._label_infeasible(grasp_ball, plan.levels[-1])
+    search = search_with_an_unreachable_grasp("baxterL", depth=3)
     stick = next(c for c in search.root.children if c.decision == "(grasp baxterR stick)")
     search._expand_node(stick)
     assert "(grasp baxterL redBall)" not in {c.decision for c in stick.children}  # the ball has not moved

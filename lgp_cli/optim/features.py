@@ -342,25 +342,28 @@ class Impulse(Term):
     s: int = 0
     touch: Distance | None = None  # supplies A's witness point of the contact at slice s
 
-    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+    def hit(self, pk: PathKinematics) -> tuple[dict[int, float], np.ndarray, np.ndarray, np.ndarray]:
+        """The shared pieces: coefficients of p(s−1), p(s), p(s+1) in Δv, Δv_B (3,), the unit
+        direction u (3,) and du/dx (3, n_s) at slice s."""
         a, b = self.frames
         s = self.s
         h1 = self.times[s] - (self.times[s - 1] if s >= 1 else 0.0)
         h2 = self.times[s + 1] - self.times[s]
         coef = {s + 1: 1.0 / h2, s: -1.0 / h2 - 1.0 / h1, s - 1: 1.0 / h1}
-
-        def dv(f: str) -> np.ndarray:
-            return sum(c * pk.pos(f, k) for k, c in coef.items())
-
+        dvb = sum(c * pk.pos(b, k) for k, c in coef.items())
         local = self.touch.last_points.get(s) if self.touch is not None else None
-        if local is None:
-            local = np.zeros(3)
-        w = pk.pos(a, s) + pk.rot(a, s) @ local
+        w = pk.pos(a, s) + pk.rot(a, s) @ (np.zeros(3) if local is None else local)
         r = pk.pos(b, s) - w
         length = max(float(np.linalg.norm(r)), 1e-9)
         u = r / length
+        du = (np.eye(3) - np.outer(u, u)) @ (pk.jpos(b, s) - pk.jpoint(a, s, w)) / length
+        return coef, dvb, u, du
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        a, b = self.frames
+        coef, dvb, u, du = self.hit(pk)
         ma, mb = self.masses
-        dva, dvb = dv(a), dv(b)
+        dva = sum(c * pk.pos(a, k) for k, c in coef.items())
         values = np.concatenate((ma * dva + mb * dvb, _cross_rows(u[None], dvb[None])[0]))
         blocks = []
         for k, c in coef.items():
@@ -368,10 +371,8 @@ class Impulse(Term):
             if Ja is None:
                 continue
             blocks.append((0, pk.columns(k), self.scale * c * np.vstack((ma * Ja + mb * Jb, _skew(u) @ Jb))))
-        # d(u × Δv_B) = −[Δv_B]× du, du = (I − u uᵀ)/|r| (J_b − J_w) at slice s
-        Jr = pk.jpos(b, s) - pk.jpoint(a, s, w)
-        du = (np.eye(3) - np.outer(u, u)) @ Jr / length
-        blocks.append((3, pk.columns(s), -self.scale * _skew(dvb) @ du))
+        # d(u × Δv_B) = −[Δv_B]× du
+        blocks.append((3, pk.columns(self.s), -self.scale * _skew(dvb) @ du))
         return self.scale * values, blocks
 
 
@@ -383,21 +384,11 @@ class ImpulseSign(Term):
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         imp = self.impulse
-        a, b = imp.frames
-        s = imp.s
-        h1 = imp.times[s] - (imp.times[s - 1] if s >= 1 else 0.0)
-        h2 = imp.times[s + 1] - imp.times[s]
-        coef = {s + 1: 1.0 / h2, s: -1.0 / h2 - 1.0 / h1, s - 1: 1.0 / h1}
-        dvb = sum(c * pk.pos(b, k) for k, c in coef.items())
-        local = imp.touch.last_points.get(s) if imp.touch is not None else None
-        w = pk.pos(a, s) + pk.rot(a, s) @ (np.zeros(3) if local is None else local)
-        r = pk.pos(b, s) - w
-        length = max(float(np.linalg.norm(r)), 1e-9)
-        u = r / length
+        b = imp.frames[1]
+        coef, dvb, u, du = imp.hit(pk)
         blocks = [(0, pk.columns(k), -self.scale * c * (u @ pk.jpos(b, k))[None])
                   for k, c in coef.items() if pk.jpos(b, k) is not None]
-        du = (np.eye(3) - np.outer(u, u)) @ (pk.jpos(b, s) - pk.jpoint(a, s, w)) / length
-        blocks.append((0, pk.columns(s), -self.scale * (dvb @ du)[None]))
+        blocks.append((0, pk.columns(imp.s), -self.scale * (dvb @ du)[None]))
         return -self.scale * np.array([u @ dvb]), blocks
 
 
