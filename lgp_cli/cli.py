@@ -148,9 +148,11 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
               help="Feasibility tolerance on every constraint [m, rad, ...].")
 @click.option("--max-seconds", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
               help="Time limit per level.")
+@click.option("--polish/--no-polish", default=False, show_default=True,
+              help="Refine each feasible level with IPOPT (kept only if it stays feasible and costs less).")
 def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, time_limit: float, solutions: int,
           quiet: bool, workers: int | None, outdir: str | None, level: str, collisions: str, steps: int,
-          durations: tuple[str, ...], friction: float, tolerance: float, max_seconds: float) -> None:
+          durations: tuple[str, ...], friction: float, tolerance: float, max_seconds: float, polish: bool) -> None:
     """Find and optimize plans: with --skeleton, that skeleton level by level (plan.json, plan.txt,
     replay.html in OUTDIR); without, a multi-bound tree search (OUTDIR/sol-K/..., summary.json,
     tree.json). Exit status 0 when a feasible plan was found, 3 when not."""
@@ -176,7 +178,7 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
         if not sep or not name.strip() or table.get(name.strip(), 0) <= 0:
             raise click.BadParameter(f"'{item}': expected ACTION=SECONDS, e.g. throw=0.5", param_hint="--duration")
     settings = Settings(steps=steps, collisions=collisions, friction=friction, durations=table)
-    options = SolverOptions(tolerance=tolerance, max_seconds=max_seconds)
+    options = SolverOptions(tolerance=tolerance, max_seconds=max_seconds, polish=polish)
     target = Path(outdir) if outdir else Path("lgp-out") / Path(scene).stem
     if skeleton_text is None:
         import os

@@ -16,7 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .nlp import NLP
+from .nlp import NLP, Multipliers
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,7 @@ class AulaResult:
     max_eq: float
     max_ineq: float
     seconds: float
+    multipliers: Multipliers | None = None
 
 
 def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: float
@@ -53,10 +54,10 @@ def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: 
     active = (g > 0) | (lam_g > 0)
     r_h = sq * (h + lam_h / (2 * mu))
     r_g = np.where(active, sq * (g + lam_g / (2 * mu)), 0.0)
-    w_g = np.where(active, sq, 0.0)
-    rows = np.concatenate((gc.rows, gh.rows + gc.m, gg.rows + gc.m + gh.m))
-    cols = np.concatenate((gc.cols, gh.cols, gg.cols))
-    data = np.concatenate((d_c, sq * d_h, w_g[gg.rows] * d_g))
+    on = active[gg.rows]  # inactive inequalities add nothing: leave their entries out of JᵀJ
+    rows = np.concatenate((gc.rows, gh.rows + gc.m, gg.rows[on] + gc.m + gh.m))
+    cols = np.concatenate((gc.cols, gh.cols, gg.cols[on]))
+    data = np.concatenate((d_c, sq * d_h, sq * d_g[on]))
     J = sp.csr_matrix((data, (rows, cols)), shape=(gc.m + gh.m + gg.m, nlp.n))
     r = np.concatenate((r_c, r_h, r_g))
     constant = -np.sum(lam_h ** 2) / (4 * mu) - np.sum(np.where(active, lam_g ** 2, 0.0)) / (4 * mu)
@@ -74,12 +75,17 @@ def _value(nlp: NLP, x: np.ndarray, lam_h, lam_g, mu) -> float:
     return float(r_c @ r_c + mu * (r_h @ r_h + r_g @ r_g) + constant)
 
 
-def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions()) -> AulaResult:
+def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
+               warm: Multipliers | None = None) -> AulaResult:
+    """From x0, or continuing an earlier solve's multipliers and penalty (`warm`) after rows changed."""
     start = time.perf_counter()
     lb, ub = nlp.layout.lb, nlp.layout.ub
     x = np.clip(x0.astype(float).copy(), lb, ub)
-    lam_h, lam_g = np.zeros(nlp.m_eq), np.zeros(nlp.m_ineq)
-    mu = options.mu
+    if warm is None:
+        lam_h, lam_g = np.zeros(nlp.m_eq), np.zeros(nlp.m_ineq)
+        mu = options.mu
+    else:
+        (lam_h, lam_g), mu = warm.arrays(nlp), warm.mu
     steps = 0
     damping = 1e-2
     max_eq = max_ineq = np.inf
@@ -120,4 +126,5 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions()) -
         lam_h = lam_h + 2 * mu * h
         lam_g = np.maximum(0.0, lam_g + 2 * mu * g)
         mu = min(mu * options.mu_growth, options.mu_max)
-    return AulaResult(x, steps, max_eq, max_ineq, time.perf_counter() - start)
+    state = Multipliers(dict(zip(nlp.row_keys("eq"), lam_h)), dict(zip(nlp.row_keys("ineq"), lam_g)), mu)
+    return AulaResult(x, steps, max_eq, max_ineq, time.perf_counter() - start, state)

@@ -8,6 +8,7 @@ unless `collisions` says otherwise). Physics (flight, sliding, impulses) exists 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -111,41 +112,46 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
 
 def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[frozenset]], x: np.ndarray,
                       prune: float | None, keep: frozenset = frozenset(),
-                      start_watch: bool = False) -> dict[tuple[str, str], list[int]]:
+                      every_slice: bool = False) -> dict[tuple[str, str], list[int]]:
     """Collision pairs to watch and the slices to watch them at: not intended there, and (with `prune`)
-    within `prune` metres at that slice of x, or listed in `keep`. With `start_watch`, pairs of two
-    shapes that rest in the scene are left to the re-check after the solve (a cheaper first problem)."""
+    within `prune` metres at that slice of x, or listed in `keep`. With `every_slice`, a pair that
+    comes within `prune` at one slice is watched at all its slices: a start guess is only a guess, and
+    the broad phase makes far rows cheap."""
     pk = PathKinematics(layout, x)
-    out: dict[tuple[str, str], list[int]] = {}
+    candidates: dict[tuple[str, str], list[int]] = {}
+    close: dict[tuple[str, str], list[int]] = {}  # slices where the pair is within `prune`
     queries: dict[tuple[str, str], DistanceQuery] = {}
-    base = world.model
     for s in range(layout.grid.T):
         model = layout.trees[layout.tree_of[s]].model
         for a, b in world.pairs_for(model):
             key = (a.frame, b.frame)
-            if key not in keep and start_watch and base.link_of[a.index] == base.n_links \
-                    and base.link_of[b.index] == base.n_links:
-                continue
             if frozenset(key) in intended[s] or (model.link_of[a.index] == model.n_links
                                                  and model.link_of[b.index] == model.n_links):
                 continue  # intended contact, or two shapes that do not move in this slice
-            if prune is not None and key not in keep:
-                q = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
-                if q(*pk.rot_and_pos(a.frame, s), *pk.rot_and_pos(b.frame, s)).distance > prune:
-                    continue
-            out.setdefault(key, []).append(s)
-    return out
+            candidates.setdefault(key, []).append(s)
+            if prune is None or key in keep or (every_slice and key in close):
+                continue
+            q = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
+            if q(*pk.rot_and_pos(a.frame, s), *pk.rot_and_pos(b.frame, s)).distance <= prune:
+                close.setdefault(key, []).append(s)
+    if prune is None:
+        return candidates
+    return {key: slices if key in keep or every_slice else close[key]
+            for key, slices in candidates.items() if key in keep or key in close}
 
 
 def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str], level: str,
-                  settings: Settings, x_init: np.ndarray | None = None,
+                  settings: Settings, x_init: np.ndarray | Callable | None = None,
                   grid: TimeGrid | None = None, keep_pairs: frozenset = frozenset()) -> Problem:
-    """The NLP of one level. `actions` are the action names (for durations); `x_init` a start guess."""
+    """The NLP of one level. `actions` are the action names (for durations); `x_init` a start guess,
+    or a function (layout, modes, grid) -> start guess. Collision pairs are chosen near the start guess."""
     from .timing import durations_for
 
     grid = grid or make_grid(level, durations_for(actions, settings.durations), settings.steps)
     modes = plan_modes(world, entries, grid)
     layout = build_layout(world.model, modes, grid)
+    if callable(x_init):
+        x_init = x_init(layout, modes, grid)
     if x_init is not None:
         layout.x0 = np.clip(x_init, layout.lb, layout.ub)
     T, nr = grid.T, layout.n_robot
@@ -220,58 +226,36 @@ def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: S
 def _midpoints_in_collision(world: World, layout: Layout, intended: dict[int, set[frozenset]],
                             x: np.ndarray) -> dict[tuple[str, str], int]:
     """Pairs that penetrate (d < 0) halfway between two slices, with the first such slice s (the
-    midpoint of s and s + 1; s = −1 is the start configuration), interpolated as `lgp verify` does:
-    robot frames by forward kinematics of the averaged joints, every other frame by the mean of the
-    two world positions and the midpoint of the shorter arc between the two orientations. A pair is
-    left out where it is an intended contact at both slices or does not move in either."""
+    midpoint of s and s + 1; s = −1 is the start configuration). The midpoint is the configuration
+    `MidpointCollisions` constrains (`Layout.midpoint_columns`): robot joints averaged, held objects
+    riding on the hand, free-flying ones halfway. A pair is left out where it is an intended contact
+    at both slices or where both of its shapes are fixed to the world in that tree."""
     from ..kin.fk import forward
-    from ..kin.pairs import robot_of
-    from ..kin.so3 import matrix_to_quat, quat_to_matrix
 
-    T, nr, base = layout.grid.T, layout.n_robot, layout.base
-    if T < 1:
-        return {}
-    pk = PathKinematics(layout, x)
-    q = np.vstack((base.q0[:nr], layout.robot_joints(x)))  # (T + 1, nr): the start, then slices 0..T−1
-    Q = np.tile(base.q0, (T, 1))
-    Q[:, :nr] = 0.5 * (q[:-1] + q[1:])
-    robot = forward(base, Q)  # midpoint m between slices m − 1 and m
-    is_robot: dict[int, bool] = {}
-    poses: dict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = {}
-
-    def pose(shape, s: int) -> tuple[np.ndarray, np.ndarray]:
-        key = (shape.index, s)
-        hit = poses.get(key)
-        if hit is None:
-            if is_robot.setdefault(shape.index, robot_of(base, shape.index) is not None):
-                hit = robot.rotation(shape.frame)[s + 1], robot.position(shape.frame)[s + 1]
-            else:
-                qa, qb = (matrix_to_quat(pk.rot(shape.frame, k)[None])[0] for k in (s, s + 1))
-                qm = qa + (qb if np.dot(qa, qb) >= 0 else -qb)
-                hit = (quat_to_matrix((qm / np.linalg.norm(qm))[None])[0],
-                       0.5 * (pk.pos(shape.frame, s) + pk.pos(shape.frame, s + 1)))
-            poses[key] = hit
-        return hit
-
+    T = layout.grid.T
+    mids: dict[int, list[tuple[int, np.ndarray]]] = {}
+    for s in range(-1, T - 1):
+        j, start, end = layout.midpoint_columns(s)
+        q0 = layout.trees[j].model.q0
+        mids.setdefault(j, []).append((s, 0.5 * ((q0 if start is None else x[start]) + x[end])))
     spheres: dict[int, tuple[np.ndarray, float]] = {}
     queries: dict[tuple[str, str], DistanceQuery] = {}
     out: dict[tuple[str, str], int] = {}
-    for s in range(-1, T - 1):
-        models = [layout.trees[layout.tree_of[k]].model for k in (max(s, 0), s + 1)]
-        both = intended[max(s, 0)] & intended[s + 1]
-        seen = set()
-        for model in models:
-            for a, b in world.pairs_for(model):
+    for j, items in mids.items():
+        model = layout.trees[j].model
+        kin = forward(model, np.array([q for _, q in items]))
+        R, P = kin.rot, kin.pos
+        pairs = [(a, b) for a, b in world.pairs_for(model)
+                 if not (model.link_of[a.index] == model.n_links and model.link_of[b.index] == model.n_links)]
+        for shape in {sh.index: sh for pair in pairs for sh in pair}.values():
+            spheres.setdefault(shape.index, bounding_sphere(shape.geometry))
+        for r, (s, _) in enumerate(items):
+            both = intended[max(s, 0)] & intended[s + 1]
+            for a, b in pairs:
                 key = (a.frame, b.frame)
-                if key in out or key in seen or frozenset(key) in both:
+                if key in out or frozenset(key) in both:
                     continue
-                seen.add(key)
-                if all(m.link_of[a.index] == m.n_links and m.link_of[b.index] == m.n_links for m in models):
-                    continue
-                (Ra, pa), (Rb, pb) = pose(a, s), pose(b, s)
-                for shape in (a, b):
-                    if shape.index not in spheres:
-                        spheres[shape.index] = bounding_sphere(shape.geometry)
+                Ra, pa, Rb, pb = R[r, a.index], P[r, a.index], R[r, b.index], P[r, b.index]
                 (ca, ra), (cb, rb) = spheres[a.index], spheres[b.index]
                 if np.linalg.norm(pb + Rb @ cb - pa - Ra @ ca) - ra - rb > 0.01:
                     continue
@@ -342,7 +326,7 @@ def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[Ske
     if mode == "off":
         return []
     intended = _intended(world, layout, modes, entries, grid)
-    watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE, keep, start_watch=True)
+    watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE, keep)
     if not watch:
         return []
     pairs = list(watch)

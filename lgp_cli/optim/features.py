@@ -528,10 +528,10 @@ class MidpointCollisions(Term):
                 at_mid = {s: m for m, s in enumerate(mids)}
                 ca, cb, wa = [], [], []
                 for s in mids:
-                    end = layout.slice_columns(s + 1) if layout.tree_of[s + 1] == j else layout.before_switch(s + 1)[1]
+                    _, start, end = layout.midpoint_columns(s)
                     cb.append(end)
-                    ca.append(end if s < 0 else layout.slice_columns(s))
-                    wa.append(0.0 if s < 0 else 1.0)
+                    ca.append(end if start is None else start)
+                    wa.append(0.0 if start is None else 1.0)
                 p = pair[rows]
                 used = sorted({f for q in np.unique(p) for f in self.pairs[q]})
                 at = {f: i for i, f in enumerate(used)}

@@ -52,6 +52,15 @@ class Layout:
         cols[: self.n_robot] = np.arange(s * self.n_robot, (s + 1) * self.n_robot)
         return self.trees[j].model, cols
 
+    def midpoint_columns(self, s: int) -> tuple[int, np.ndarray | None, np.ndarray]:
+        """The configuration halfway between slices s and s + 1 (s = −1: the start and slice 0) is the
+        mean of two configurations of slice s's tree j: returns j, the first one's x-indices (None for
+        the start configuration, the tree's q0) and the second's (slice s + 1, or across a switch the
+        world just before it)."""
+        j = int(self.tree_of[max(s, 0)])
+        end = self.slice_columns(s + 1) if self.tree_of[s + 1] == j else self.before_switch(s + 1)[1]
+        return j, (None if s < 0 else self.slice_columns(s)), end
+
     def block_columns(self, frame: str, s: int) -> np.ndarray | None:
         """x-indices of the joint block on `frame` at slice s, or None if it has none there."""
         j = self.tree_of[s]

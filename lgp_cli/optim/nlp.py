@@ -182,6 +182,20 @@ class NLP:
         self.iterations = int(iter_count)
         return True
 
+    def row_keys(self, kind: str) -> list[tuple]:
+        """A name for every row of one kind that stays the same when the problem is rebuilt with other
+        collision pairs: (term, frames, slice, k-th such row), so that multipliers can move over."""
+        keys: list[tuple] = []
+        group = self.groups[kind]
+        for term in group.terms:
+            seen: dict[tuple, int] = {}
+            for frames, first, end in term.row_groups():
+                for r in range(first, end):
+                    base = (term.name, frames, int(term.slices[r]))
+                    seen[base] = seen.get(base, -1) + 1
+                    keys.append((*base, seen[base]))
+        return keys
+
     # -- reporting -----------------------------------------------------------------------
     def violations(self, x: np.ndarray, top: int = 5) -> tuple[float, float, list[Violation]]:
         ev = self.evaluate(x)
@@ -206,21 +220,40 @@ class NLP:
 
 
 @dataclass(frozen=True)
+class Multipliers:
+    """Augmented-Lagrangian state by row name (`NLP.row_keys`): what a re-solve continues from."""
+
+    eq: dict
+    ineq: dict
+    mu: float
+
+    def arrays(self, nlp: NLP) -> tuple[np.ndarray, np.ndarray]:
+        return (np.array([self.eq.get(k, 0.0) for k in nlp.row_keys("eq")]),
+                np.array([self.ineq.get(k, 0.0) for k in nlp.row_keys("ineq")]))
+
+    def __repr__(self) -> str:
+        return f"Multipliers({len(self.eq)} eq, {len(self.ineq)} ineq, mu={self.mu:g})"
+
+
+@dataclass(frozen=True)
 class SolverOptions:
     tolerance: float = 1e-3  # feasibility tolerance on |h| and max(g, 0) [m, rad, ...]
-    max_iterations: int = 150  # per attempt
+    max_iterations: int = 60  # of the IPOPT polish
     max_seconds: float = 60.0
     verbose: bool = False
     dampings: tuple[float, ...] = (1.0,)  # Levenberg–Marquardt damping of the IPOPT polish's Hessian
-    polish: bool = True  # refine the augmented-Lagrangian solution with IPOPT
+    polish: bool = False  # refine a feasible augmented-Lagrangian solution with IPOPT (costs ~1 % less, takes longer)
 
 
-def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions) -> tuple[np.ndarray, LevelResult]:
-    """Augmented-Lagrangian Gauss–Newton from x0 (robust), then an IPOPT polish kept only when it
-    stays feasible and lowers the cost. Infeasibility is a result (LevelResult.feasible False)."""
+def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
+              warm: Multipliers | None = None) -> tuple[np.ndarray, LevelResult, Multipliers]:
+    """Augmented-Lagrangian Gauss–Newton from x0 (robust; `warm` continues from an earlier solve's
+    multipliers), then an IPOPT polish kept only when it stays feasible and lowers the cost.
+    Infeasibility is a result (LevelResult.feasible False). Returns the AuLa multipliers as well."""
     from .aula import AulaOptions, solve_aula
 
-    first = solve_aula(nlp, x0, AulaOptions(tolerance=options.tolerance * 0.1, max_seconds=options.max_seconds))
+    first = solve_aula(nlp, x0, AulaOptions(tolerance=options.tolerance * 0.1, max_seconds=options.max_seconds),
+                       warm)
     max_eq, max_ineq, worst = nlp.violations(first.x)
     feasible = max_eq <= options.tolerance and max_ineq <= options.tolerance
     status = "augmented Lagrangian: " + ("converged" if feasible else "constraints remain violated")
@@ -235,7 +268,7 @@ def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions) -> t
     else:
         spent, iterations = first.seconds, first.iterations
     x, result = best
-    return x, replace(result, seconds=spent, iterations=iterations)
+    return x, replace(result, seconds=spent, iterations=iterations), first.multipliers
 
 
 def _solve_once(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions) -> tuple[np.ndarray, LevelResult]:

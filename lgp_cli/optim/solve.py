@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from functools import partial
 
 import numpy as np
 
@@ -16,19 +17,30 @@ from ..kin.world import World
 from ..lang.vocabulary import GeoLiteral
 from .build import HARD_MARGIN, Problem, Settings, build_problem, collisions_missed
 from .evaluation import PathKinematics
+from .layout import Layout
+from .modes import ModePlan
 from .modes import DYNAMIC_KINDS
 from .nlp import SolverOptions, solve_nlp
 from .result import LEVELS, Event, LevelResult, Plan, Trajectory, Violation
 from .skeleton import SkeletonEntry, build_skeleton
+from .timing import TimeGrid
 
 
-def _segments_of(problem: Problem, frame: str) -> list:
+@dataclass(frozen=True)
+class _Target:
+    layout: Layout
+    modes: ModePlan
+    grid: TimeGrid
+
+
+def _segments_of(problem: Problem | _Target, frame: str) -> list:
     return [seg for seg in problem.modes.segments if seg.frame == frame]
 
 
-def transfer(prev: Problem, x_prev: np.ndarray, new: Problem) -> np.ndarray:
-    """A start guess for `new` from the solution of `prev`: robot joints interpolated in time, object
-    blocks copied from the same mode segment (per-slice blocks from the nearest slice in time)."""
+def transfer(prev: Problem, x_prev: np.ndarray, layout: Layout, modes: ModePlan, grid: TimeGrid) -> np.ndarray:
+    """A start guess on (layout, modes, grid) from the solution of `prev`: robot joints interpolated in
+    time, object blocks copied from the same mode segment (per-slice blocks from the nearest slice)."""
+    new = _Target(layout, modes, grid)
     x = new.layout.x0.copy()
     nr = new.layout.n_robot
     home = new.layout.base.q0[:nr]
@@ -61,7 +73,7 @@ def transfer(prev: Problem, x_prev: np.ndarray, new: Problem) -> np.ndarray:
     return np.clip(x, new.layout.lb, new.layout.ub)
 
 
-def _robot_frames(problem: Problem) -> set[str]:
+def _robot_frames(problem: Problem | _Target) -> set[str]:
     nr = problem.layout.n_robot
     return {b.frame for b in problem.layout.base.blocks if b.start < nr}
 
@@ -113,22 +125,21 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
     start = time.perf_counter()
     for level in levels:
         t0 = time.perf_counter()
-        problem = build_problem(world, entries, names, level, settings)
-        if prev is not None:
-            problem.layout.x0 = transfer(prev[0], prev[1], problem)
-        x, result = solve_nlp(problem.nlp, level, problem.layout.x0, options)
+        start_guess = None if prev is None else partial(transfer, *prev)
+        problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
+        x, result, multipliers = solve_nlp(problem.nlp, level, problem.layout.x0, options)
         keep: frozenset = frozenset()
-        for _ in range(3):  # pairs pruned from the start guess may come close: watch them and solve again
-            missed = collisions_missed(world, problem, x, settings, level)
+        for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
+            missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
             if not missed:
                 break
             keep = keep | frozenset(missed) | problem.watched
-            seconds = result.seconds
+            seconds, iterations = result.seconds, result.iterations
             problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
-            x, result = solve_nlp(problem.nlp, level, x, options)
-            result = replace(result, seconds=result.seconds + seconds)
+            x, result, multipliers = solve_nlp(problem.nlp, level, x, options, warm=multipliers)
+            result = replace(result, seconds=result.seconds + seconds, iterations=result.iterations + iterations)
         else:
-            missed = collisions_missed(world, problem, x, settings, level)
+            missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
             if missed:  # honest: a collision the NLP never saw makes the level infeasible
                 found = tuple(Violation("collision (unwatched)", pair, s, HARD_MARGIN) for pair, s in missed.items())
                 result = replace(result, feasible=False, violations=found[:5] + result.violations)

@@ -1,7 +1,9 @@
 """World poses of every frame along a written plan, at its slices and at points between them.
 
 Robot frames come from forward kinematics of the plan's joint values (linear in joint space between
-slices); every other frame from the plan's `objects` poses (lerp of positions, slerp of orientations).
+slices); every other frame from the plan's `objects` poses (lerp of positions, slerp of orientations),
+except that between two slices of one stable mode a frame rides on its parent (a held tool swings with
+the hand instead of cutting the chord).
 A non-robot frame the plan does not list (a shapeless body root, a marker on an object) rides on a
 listed frame of its rigid body, else on its nearest listed ancestor, at the scene's relative pose;
 failing both it stays where the scene puts it. This is the only place that turns plan data into poses,
@@ -12,6 +14,7 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -22,6 +25,8 @@ from ..kin.pairs import robot_of
 from .errors import VerifyError
 from .plan_file import PlanData
 from .rotations import quat_to_matrix, slerp
+
+RIDING_KINDS = ("stable", "stableOn", "initial")  # modes in which a frame keeps its pose relative to its parent
 
 
 @dataclass(frozen=True, eq=False)
@@ -173,10 +178,58 @@ class Motion:
             pos[:, self.given] = ((1 - w)[None, :, None] * a[..., :3] + w[None, :, None] * b[..., :3]).swapaxes(0, 1)
             quat = slerp(a[..., 3:], b[..., 3:], np.broadcast_to(w, a.shape[:2]))
             rot[:, self.given] = quat_to_matrix(quat).swapaxes(0, 1)
-        for i, (s, off_p, off_R) in self.derived.items():
-            pos[:, i] = pos[:, s] + rot[:, s] @ off_p
-            rot[:, i] = rot[:, s] @ off_R
+        self._place_derived(pos, rot)
+        self._ride(lo, hi, w, pos, rot)
         return Snapshot(self.model, points, times, pos, rot)
+
+    def _place_derived(self, pos: np.ndarray, rot: np.ndarray, sources: set[int] | None = None) -> None:
+        for i, (s, off_p, off_R) in self.derived.items():
+            if sources is None or s in sources:
+                pos[:, i] = pos[:, s] + rot[:, s] @ off_p
+                rot[:, i] = rot[:, s] @ off_R
+
+    def _ride(self, lo: np.ndarray, hi: np.ndarray, w: np.ndarray, pos: np.ndarray, rot: np.ndarray) -> None:
+        """Between two slices of one stable (or stableOn, initial) mode a frame rides on its parent at
+        their relative pose of the earlier slice, parents first: a held tool swings with the hand."""
+        between = np.nonzero(w > 0)[0]
+        if not len(between):
+            return
+        index = self.model.index
+        rides = [m for m in self.plan.modes if m.kind in RIDING_KINDS and m.parent in index and m.frame in index
+                 and index[m.frame] in self._given_set]
+        source = {i: s for i, (s, _, _) in self.derived.items()}
+        pending = {index[m.frame] for m in rides}
+        for _ in range(len(rides)):
+            ready = [m for m in rides if index[m.frame] in pending
+                     and source.get(index[m.parent], index[m.parent]) not in pending]
+            if not ready:
+                break
+            for m in ready:
+                pending.discard(index[m.frame])
+                k = between[(lo[between] >= m.start) & (hi[between] <= m.end)]
+                if not len(k):
+                    continue
+                f, p = index[m.frame], index[m.parent]
+                Rp0, pp0 = self._slice_pose(p, lo[k])
+                Rf0, pf0 = self._slice_pose(f, lo[k])
+                RpT = np.swapaxes(Rp0, -1, -2)
+                off_R, off_p = RpT @ Rf0, np.einsum("kij,kj->ki", RpT, pf0 - pp0)
+                pos[k, f] = pos[k, p] + np.einsum("kij,kj->ki", rot[k, p], off_p)
+                rot[k, f] = rot[k, p] @ off_R
+                self._place_derived(pos, rot, {f})
+
+    def _slice_pose(self, frame: int, slices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World (R (k, 3, 3), p (k, 3)) of a frame at whole slices."""
+        snap = self._slices_snapshot
+        return snap.rot[slices, frame], snap.pos[slices, frame]
+
+    @cached_property
+    def _slices_snapshot(self) -> Snapshot:
+        return self.at(Points.slices(len(self.times)))
+
+    @cached_property
+    def _given_set(self) -> frozenset[int]:
+        return frozenset(int(i) for i in self.given)
 
     def __repr__(self) -> str:
         return f"Motion({len(self.times)} slices, {len(self.given)} object frames, {len(self.derived)} riding)"
