@@ -18,8 +18,7 @@ from ..lang.vocabulary import GeoLiteral
 from .build import HARD_MARGIN, Problem, Settings, build_problem, collisions_missed
 from .evaluation import PathKinematics
 from .layout import Layout
-from .modes import ModePlan
-from .modes import DYNAMIC_KINDS
+from .modes import DYNAMIC_KINDS, ModePlan
 from .nlp import SolverOptions, solve_nlp
 from .result import LEVELS, Event, LevelResult, Plan, Trajectory, Violation
 from .skeleton import SkeletonEntry, build_skeleton
