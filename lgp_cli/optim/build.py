@@ -111,32 +111,46 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
 
 
 def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[frozenset]], x: np.ndarray,
-                      prune: float | None, keep: frozenset = frozenset(),
-                      every_slice: bool = False) -> dict[tuple[str, str], list[int]]:
+                      prune: float | None, keep: frozenset = frozenset()) -> dict[tuple[str, str], list[int]]:
     """Collision pairs to watch and the slices to watch them at: not intended there, and (with `prune`)
-    within `prune` metres at that slice of x, or listed in `keep`. With `every_slice`, a pair that
-    comes within `prune` at one slice is watched at all its slices: a start guess is only a guess, and
-    the broad phase makes far rows cheap."""
+    within `prune` metres at that slice of x (bounding spheres first, then coal), or listed in `keep`."""
     pk = PathKinematics(layout, x)
     candidates: dict[tuple[str, str], list[int]] = {}
     close: dict[tuple[str, str], list[int]] = {}  # slices where the pair is within `prune`
     queries: dict[tuple[str, str], DistanceQuery] = {}
-    for s in range(layout.grid.T):
-        model = layout.trees[layout.tree_of[s]].model
-        for a, b in world.pairs_for(model):
-            key = (a.frame, b.frame)
-            if frozenset(key) in intended[s] or (model.link_of[a.index] == model.n_links
-                                                 and model.link_of[b.index] == model.n_links):
-                continue  # intended contact, or two shapes that do not move in this slice
-            candidates.setdefault(key, []).append(s)
-            if prune is None or key in keep or (every_slice and key in close):
-                continue
-            q = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
-            if q(*pk.rot_and_pos(a.frame, s), *pk.rot_and_pos(b.frame, s)).distance <= prune:
-                close.setdefault(key, []).append(s)
+    spheres: dict[int, tuple[np.ndarray, float]] = {}
+    for j, tree in enumerate(layout.trees):
+        model = tree.model
+        pairs = [(a, b) for a, b in world.pairs_for(model)
+                 if not (model.link_of[a.index] == model.n_links and model.link_of[b.index] == model.n_links)]
+        if not pairs:
+            continue  # only shapes that do not move in this tree
+        kin = pk.kins[j]
+        R, P = kin.rot, kin.pos  # (S_j, F, 3, 3), (S_j, F, 3)
+        gap = np.full((len(R), len(pairs)), -np.inf)
+        if prune is not None:  # bounding spheres first: a lower bound of every pair's distance
+            for shape in {sh.index: sh for pair in pairs for sh in pair}.values():
+                spheres.setdefault(shape.index, bounding_sphere(shape.geometry))
+            ia, ib = np.array([a.index for a, _ in pairs]), np.array([b.index for _, b in pairs])
+            ca, ra = (np.array([spheres[i][0] for i in ia]), np.array([spheres[i][1] for i in ia]))
+            cb, rb = (np.array([spheres[i][0] for i in ib]), np.array([spheres[i][1] for i in ib]))
+            wa = P[:, ia] + np.einsum("spij,pj->spi", R[:, ia], ca)
+            wb = P[:, ib] + np.einsum("spij,pj->spi", R[:, ib], cb)
+            gap = np.linalg.norm(wb - wa, axis=-1) - ra - rb
+        for r, s in enumerate(range(tree.first, tree.last + 1)):
+            for p, (a, b) in enumerate(pairs):
+                key = (a.frame, b.frame)
+                if frozenset(key) in intended[s]:
+                    continue
+                candidates.setdefault(key, []).append(s)
+                if prune is None or key in keep or gap[r, p] > prune:
+                    continue
+                q = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
+                if q(R[r, a.index], P[r, a.index], R[r, b.index], P[r, b.index]).distance <= prune:
+                    close.setdefault(key, []).append(s)
     if prune is None:
         return candidates
-    return {key: slices if key in keep or every_slice else close[key]
+    return {key: slices if key in keep else close[key]
             for key, slices in candidates.items() if key in keep or key in close}
 
 
