@@ -5,6 +5,11 @@ every `frame` (and NEW-dialect `name (parent): {...}` frame), then every `shape`
 A joint statement `joint [NAME] (FROM TO) { from=A to=B }` puts the joint on TO (TO's parent becomes
 FROM with pre-joint pose A), so a frame's world pose is `X_parent * Q * J(q)`; when `to=B` is given an
 intermediate frame carries the joint and TO hangs below it at B.
+
+Tool pieces: shapes tagged `attachable` are regions where pieces may join; `mate=LABEL` on such a
+shape restricts it to regions with the same label. Two pieces that start joined hang one below the
+other by a rigid joint that names the touching regions: `joint (A B) { type=rigid attached=[XA YB] }`
+with XA on A's side and YB on B's side (a `Scene.attachments` entry).
 """
 
 from __future__ import annotations
@@ -123,9 +128,21 @@ class Frame:
     shape: Shape | None = None
     mass: float | None = None
     logical: tuple[str, ...] = ()
+    mate: str | None = None  # mating label of an attachable region (`mate=A`); None = unlabelled
     attrs: Graph | None = field(default=None, repr=False)  # every attribute as written
     pos: SourcePos | None = field(default=None, repr=False)
     X: Pose | None = field(default=None, repr=False)  # absolute pose when given (X=), before linking
+
+
+@dataclass(frozen=True)
+class Attachment:
+    """Regions `first` (on the FROM side) and `second` (on the TO side) of the rigid joint on frame `joint`
+    touch and start attached: the two pieces form one tool until a break."""
+
+    first: str
+    second: str
+    joint: str
+    pos: SourcePos | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -141,6 +158,7 @@ class Scene:
     frames: dict[str, Frame]
     robots: list[Robot] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    attachments: list[Attachment] = field(default_factory=list)
 
     def children(self, name: str) -> list[Frame]:
         return [f for f in self.frames.values() if f.parent == name]
@@ -169,7 +187,8 @@ _POSE_ATTRS = ("X", "pose", "Q", "rel", "from", "A", "to", "B")
 _KNOWN_ATTRS = {
     "type", "shape", "joint", "size", "color", "mesh", "meshscale", "contact", "fixed", "mass", "q",
     "limits", "ctrl_limits", "ctrl_H", "mimic", "robot", "logical", "axis", "BinvA", "visual",
-    "robotLink", "urdf", "prefix", "inertia", "mimic_multiplier", "mimic_offset", *_POSE_ATTRS,
+    "robotLink", "urdf", "prefix", "inertia", "mimic_multiplier", "mimic_offset", "mate", "attached",
+    *_POSE_ATTRS,
 }
 _ARRAY_LENGTHS = {"color": (3, 4), "axis": (3,), "meshscale": (1, 3), "size": (1, 2, 3, 4)}
 _SIZE_LENGTHS = {
@@ -186,6 +205,7 @@ class _SceneBuilder:
         self.graph = graph
         self.frames: dict[str, Frame] = {}
         self.scene = Scene(path, self.frames, warnings=list(graph.warnings))
+        self.attached: list[tuple[Node, str, str, str]] = []  # (node of attached=, first, second, joint frame)
 
     # -- attribute access with checks ----------------------------------------------------
     def _numbers(self, node: Node, lengths: tuple[int, ...] | None = None) -> tuple[float, ...]:
@@ -380,6 +400,7 @@ class _SceneBuilder:
             self._joint_statement(node)
         self._resolve_absolute_poses()
         self._check_mimics()
+        self._check_attachments()
         return self.scene
 
     def _name(self, node: Node, statement: str) -> str:
@@ -428,6 +449,18 @@ class _SceneBuilder:
         frame.shape = self._shape(attrs, shape_key, frame.pos)
         frame.mass = self._mass(attrs)
         frame.logical = self._logical(attrs)
+        frame.mate = self._mate(attrs, frame)
+
+    def _mate(self, attrs: Graph, frame: Frame) -> str | None:
+        node = attrs.find("mate")
+        if node is None:
+            return None
+        if not isinstance(node.value, str) or not node.value:
+            raise LangError("'mate' needs a label, e.g. mate=A", node.pos)
+        if "attachable" not in frame.logical:
+            self.scene.warnings.append(f"{node.pos}: mate={node.value} on '{frame.name}', which is not tagged "
+                                       "attachable (the label has no effect)")
+        return node.value
 
     def _joint_statement(self, node: Node) -> None:
         attrs: Graph = node.value
@@ -458,10 +491,27 @@ class _SceneBuilder:
             joint = Joint(JointType.rigid, name=joint.name, robot=joint.robot)
         if post.is_identity():
             child.parent, child.Q, child.joint, child.X = src, pre, joint, None
+            carrier_name = dst
+        else:
+            carrier = self._new_frame(name or f"{src}>{dst}", node, src)
+            carrier.Q, carrier.joint = pre, joint
+            child.parent, child.Q, child.joint, child.X = carrier.name, post, None, None
+            carrier_name = carrier.name
+        self._attached(attrs, joint, carrier_name)
+
+    def _attached(self, attrs: Graph, joint: Joint, carrier: str) -> None:
+        """`attached=[X Y]` of a joint statement, kept until every joint is known (see _check_attachments)."""
+        node = attrs.find("attached")
+        if node is None:
             return
-        carrier = self._new_frame(name or f"{src}>{dst}", node, src)
-        carrier.Q, carrier.joint = pre, joint
-        child.parent, child.Q, child.joint, child.X = carrier.name, post, None, None
+        value = node.value
+        if not (isinstance(value, tuple) and len(value) == 2 and all(isinstance(v, str) for v in value)):
+            raise LangError("'attached' names the two touching regions: attached=[REGION_OF_FROM REGION_OF_TO]",
+                            node.pos)
+        if joint.type is not JointType.rigid:
+            raise LangError(f"'attached' needs a rigid joint (pieces start fixed to each other), not {joint.type.name}",
+                            node.pos)
+        self.attached.append((node, value[0], value[1], carrier))
 
     def _is_ancestor(self, maybe_ancestor: str, name: str) -> bool:
         frame: Frame | None = self.frames[name]
@@ -487,6 +537,34 @@ class _SceneBuilder:
 
         for name in list(self.frames):
             visit(name)
+
+    def _link(self, name: str) -> str:
+        """The nearest ancestor-or-self frame with a joint (or the root): the piece a shape belongs to."""
+        frame = self.frames[name]
+        while frame.joint is None and frame.parent:
+            frame = self.frames[frame.parent]
+        return frame.name
+
+    def _check_attachments(self) -> None:
+        """Each `attached=[X Y]`: X, Y attachable shapes, X on the joint's parent piece, Y on its child piece."""
+        for node, first, second, carrier in self.attached:
+            for region in (first, second):
+                frame = self.frames.get(region)
+                if frame is None:
+                    close = difflib.get_close_matches(region, list(self.frames), n=1)
+                    hint = f"; did you mean '{close[0]}'?" if close else ""
+                    raise LangError(f"attached region '{region}' is not a frame{hint}", node.pos)
+                if frame.shape is None or "attachable" not in frame.logical:
+                    raise LangError(f"attached region '{region}' must be a shape tagged attachable "
+                                    "(logical={ attachable })", node.pos)
+            parent = self.frames[carrier].parent
+            if self._link(second) != carrier:
+                raise LangError(f"attached region '{second}' is not on the joint's child piece "
+                                f"(the frames below '{carrier}' without a joint of their own)", node.pos)
+            if parent is None or self._link(first) != self._link(parent):
+                raise LangError(f"attached region '{first}' is not on the joint's parent piece "
+                                f"(the piece of '{parent}')", node.pos)
+            self.scene.attachments.append(Attachment(first, second, carrier, node.pos))
 
     def _check_mimics(self) -> None:
         names = {f.joint.name for f in self.frames.values() if f.joint is not None and f.joint.name}

@@ -154,16 +154,22 @@ def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[froz
             for key, slices in candidates.items() if key in keep or key in close}
 
 
+def build_layout_for(world: World, entries: list[SkeletonEntry], actions: list[str], level: str,
+                     settings: Settings, grid: TimeGrid | None = None) -> tuple[TimeGrid, ModePlan, Layout]:
+    """The time grid, modes and decision variables of one level (no terms yet)."""
+    from .timing import durations_for
+
+    grid = grid or make_grid(level, durations_for(actions, settings.durations), settings.steps)
+    modes = plan_modes(world, entries, grid)
+    return grid, modes, build_layout(world.model, modes, grid)
+
+
 def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str], level: str,
                   settings: Settings, x_init: np.ndarray | Callable | None = None,
                   grid: TimeGrid | None = None, keep_pairs: frozenset = frozenset()) -> Problem:
     """The NLP of one level. `actions` are the action names (for durations); `x_init` a start guess,
     or a function (layout, modes, grid) -> start guess. Collision pairs are chosen near the start guess."""
-    from .timing import durations_for
-
-    grid = grid or make_grid(level, durations_for(actions, settings.durations), settings.steps)
-    modes = plan_modes(world, entries, grid)
-    layout = build_layout(world.model, modes, grid)
+    grid, modes, layout = build_layout_for(world, entries, actions, level, settings, grid)
     if callable(x_init):
         x_init = x_init(layout, modes, grid)
     if x_init is not None:

@@ -96,6 +96,7 @@ class Plan:
     settings: dict = field(default_factory=dict)
     timings: dict = field(default_factory=dict)  # [s]: "load", "pose", "sequence", "path", "total"
     search: dict | None = None  # search statistics when the plan came from `lgp solve` without a skeleton
+    solutions: dict = field(default_factory=dict, repr=False)  # level -> decision vector x (not written out)
 
     @property
     def feasible(self) -> bool:

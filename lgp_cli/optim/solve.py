@@ -15,7 +15,7 @@ import numpy as np
 
 from ..kin.world import World
 from ..lang.vocabulary import GeoLiteral
-from .build import HARD_MARGIN, Problem, Settings, build_problem, collisions_missed
+from .build import HARD_MARGIN, Problem, Settings, build_layout_for, build_problem, collisions_missed
 from .evaluation import PathKinematics
 from .layout import Layout
 from .modes import DYNAMIC_KINDS, ModePlan
@@ -26,20 +26,20 @@ from .timing import TimeGrid
 
 
 @dataclass(frozen=True)
-class _Target:
+class _Variables:
     layout: Layout
     modes: ModePlan
     grid: TimeGrid
 
 
-def _segments_of(problem: Problem | _Target, frame: str) -> list:
+def _segments_of(problem: Problem | _Variables, frame: str) -> list:
     return [seg for seg in problem.modes.segments if seg.frame == frame]
 
 
-def transfer(prev: Problem, x_prev: np.ndarray, layout: Layout, modes: ModePlan, grid: TimeGrid) -> np.ndarray:
+def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, modes: ModePlan, grid: TimeGrid) -> np.ndarray:
     """A start guess on (layout, modes, grid) from the solution of `prev`: robot joints interpolated in
     time, object blocks copied from the same mode segment (per-slice blocks from the nearest slice)."""
-    new = _Target(layout, modes, grid)
+    new = _Variables(layout, modes, grid)
     x = new.layout.x0.copy()
     nr = new.layout.n_robot
     home = new.layout.base.q0[:nr]
@@ -72,7 +72,7 @@ def transfer(prev: Problem, x_prev: np.ndarray, layout: Layout, modes: ModePlan,
     return np.clip(x, new.layout.lb, new.layout.ub)
 
 
-def _robot_frames(problem: Problem | _Target) -> set[str]:
+def _robot_frames(problem: Problem | _Variables) -> set[str]:
     nr = problem.layout.n_robot
     return {b.frame for b in problem.layout.base.blocks if b.start < nr}
 
@@ -112,8 +112,10 @@ def _on_robot(world: World, frame: str) -> bool:
 
 def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
                       geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str] = LEVELS,
-                      settings: Settings | None = None, options: SolverOptions | None = None) -> Plan:
-    """Optimize the skeleton whose decision k added the literals geometry[k-1], level by level."""
+                      settings: Settings | None = None, options: SolverOptions | None = None,
+                      earlier: Plan | None = None) -> Plan:
+    """Optimize the skeleton whose decision k added the literals geometry[k-1], level by level.
+    Levels that `earlier` (the same skeleton, same settings) already solved are taken from it."""
     settings = settings or Settings()
     options = options or SolverOptions()
     entries: list[SkeletonEntry] = build_skeleton(geometry)
@@ -125,6 +127,16 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
     for level in levels:
         t0 = time.perf_counter()
         start_guess = None if prev is None else partial(transfer, *prev)
+        done = earlier.levels[len(plan.levels)] if earlier is not None and len(earlier.levels) > len(plan.levels) \
+            else None
+        if done is not None and done.level == level and level in earlier.solutions and done.feasible:
+            x = earlier.solutions[level]
+            grid, modes, layout = build_layout_for(world, entries, names, level, settings)
+            prev = (_Variables(layout, modes, grid), x)
+            plan.levels.append(done)
+            plan.solutions[level] = x
+            plan.timings[level] = earlier.timings.get(level, 0.0)
+            continue
         problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
         x, result, multipliers = solve_nlp(problem.nlp, level, problem.layout.x0, options)
         keep: frozenset = frozenset()
@@ -144,6 +156,7 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
                 result = replace(result, feasible=False, violations=found[:5] + result.violations)
         plan.timings[level] = time.perf_counter() - t0
         plan.levels.append(result)
+        plan.solutions[level] = x
         plan.trajectory = _with_events(trajectory_of(world, problem, x), entries, problem)
         prev = (problem, x)
         if not result.feasible:

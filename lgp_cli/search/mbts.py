@@ -97,8 +97,12 @@ class Search:
             steps = [n.step for n in node.path()]
             plan = optimize_skeleton(self.world, self.scene_path, self.domain_path, [str(s.decision) for s in steps],
                                      [s.geometry for s in steps], levels=levels, settings=self.options.settings,
-                                     options=self.options.solver)
+                                     options=self.options.solver, earlier=self._earlier(node, levels))
         return plan
+
+    def _earlier(self, node: Node, levels: tuple[str, ...]) -> Plan | None:
+        """The cached plan of the level below, whose solutions the new bound continues from."""
+        return self.cache.get((node.skeleton(), levels[-2])) if len(levels) > 1 else None
 
     def _label_infeasible(self, node: Node, result: LevelResult) -> None:
         """Rule out node's subtree; learn (INFEASIBLE decision) where its object last moved."""
@@ -241,7 +245,8 @@ class Search:
                     if cached is not None or pool is None:
                         inflight.append((node, levels, cached or self._bound(node, levels)))
                     else:
-                        inflight.append((node, levels, pool.submit(_worker_bound, node.skeleton(), levels)))
+                        inflight.append((node, levels, pool.submit(_worker_bound, node.skeleton(), levels,
+                                                                   self._earlier(node, levels))))
                 if inflight:  # results are applied in submission order: deterministic per worker count
                     node, levels, outcome = inflight.popleft()
                     plan = outcome if isinstance(outcome, Plan) else outcome.result()
@@ -280,11 +285,11 @@ def _worker_start(scene_path: str, domain_path: str, options: SearchOptions) -> 
     _WORKER.update(problem=problem, world=World(scene), scene=scene_path, domain=domain_path, options=options)
 
 
-def _worker_bound(skeleton: tuple[str, ...], levels: tuple[str, ...]) -> Plan:
+def _worker_bound(skeleton: tuple[str, ...], levels: tuple[str, ...], earlier: Plan | None) -> Plan:
     from ..logic.walk import follow, parse_decisions
 
     problem, options = _WORKER["problem"], _WORKER["options"]
     steps = follow(problem.logic, problem.start, parse_decisions(" ".join(skeleton)))
     return optimize_skeleton(_WORKER["world"], _WORKER["scene"], _WORKER["domain"], [str(s.decision) for s in steps],
                              [s.geometry for s in steps], levels=levels, settings=options.settings,
-                             options=options.solver)
+                             options=options.solver, earlier=earlier)
