@@ -255,3 +255,37 @@ def test_impulse_rows_match_finite_differences():
             e[i] = h
             fd[:, i] = (_term_dense(checked, layout, x + e)[0] - _term_dense(checked, layout, x - e)[0]) / (2 * h)
         assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max()), checked
+
+
+def test_intended_contacts_cover_the_support_but_not_its_other_objects():
+    """Pushing the ball along table1 lets ball and table touch, never ball and the paper lying on the
+    same table (a sibling on the world's link), and a pushed or held ball is watched against it."""
+    from lgp_cli.optim.build import _intended, _pairs_for_slices, build_layout_for
+
+    world, steps = world_and_steps("problem-03.g", "(grasp baxterR stick) (push stick redBall table1) "
+                                                   "(grasp baxterL redBall)")
+    entries = build_skeleton([s.geometry for s in steps])
+    grid, modes, layout = build_layout_for(world, entries, [s.decision.rule for s in steps], "path", Settings())
+    intended = _intended(world, layout, modes, entries, grid)
+    pushing = range(grid.keyframes[0] + 1, grid.keyframes[1])
+    assert all(frozenset(("table1", "redBall")) in intended[s] for s in pushing)
+    assert not any(frozenset(("paper", "redBall")) in intended[s] for s in range(grid.T))
+    watched = _pairs_for_slices(world, layout, intended, layout.x0, None)
+    assert any({"paper", "redBall"} == set(pair) for pair in watched)
+
+
+def test_a_re_solve_continues_from_the_multipliers_by_row_name(throw_setup):
+    """Rows keep their names when collision rows are added, so multipliers carry over to the same rows."""
+    from lgp_cli.optim.nlp import Multipliers
+
+    world, steps = throw_setup
+    entries = build_skeleton([s.geometry for s in steps])
+    names = [s.decision.rule for s in steps]
+    small = build_problem(world, entries, names, "path", Settings(collisions="off")).nlp
+    big = build_problem(world, entries, names, "path", Settings()).nlp
+    keys = small.row_keys("eq")
+    assert len(set(keys)) == len(keys) and big.row_keys("eq") == keys
+    state = Multipliers({k: float(i + 1) for i, k in enumerate(keys)}, {}, 1e3)
+    lam_h, lam_g = state.arrays(big)
+    np.testing.assert_array_equal(lam_h, np.arange(1, len(keys) + 1))
+    assert lam_g.shape == (big.m_ineq,) and not lam_g.any()

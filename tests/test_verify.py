@@ -216,3 +216,23 @@ def test_interpolation_points_and_rotation_helpers():
     assert np.allclose(relative_angle(R, R), 0.0, atol=1e-7)
     q0, q1 = np.array([1.0, 0, 0, 0]), np.array([np.cos(0.5), np.sin(0.5), 0, 0])
     assert np.allclose(slerp(q0, q1, np.array(0.5)), [np.cos(0.25), np.sin(0.25), 0, 0])
+
+
+def test_a_held_object_swings_with_the_hand_between_slices(world, tmp_path):
+    """Between two slices of a stable mode the ball rides on the gripper's interpolated pose (at the
+    relative pose it has at the slices), not on the chord between its two world positions."""
+    from lgp_cli.verify.motion import Motion
+    from lgp_cli.verify.plan_file import read_plan
+
+    spec = carry(world)
+    plan = read_plan(spec.write(tmp_path / "plan.json"))
+    motion = Motion(world.model, world.home, plan)
+    T = len(plan.times)
+    mid = motion.at(Points(np.arange(T - 1), np.full(T - 1, 0.5)))
+    at_slices = motion.at(Points.slices(T))
+    g, b = mid.index("baxterL"), mid.index("held")
+    rel = np.einsum("pji,pj->pi", at_slices.rot[:-1, g], at_slices.pos[:-1, b] - at_slices.pos[:-1, g])
+    expected = mid.pos[:, g] + np.einsum("pij,pj->pi", mid.rot[:, g], rel)
+    np.testing.assert_allclose(mid.pos[:, b], expected, atol=1e-12)
+    chord = 0.5 * (at_slices.pos[:-1, b] + at_slices.pos[1:, b])
+    assert np.abs(mid.pos[:, b] - chord).max() > 1e-5  # the arm turns: riding differs from the chord

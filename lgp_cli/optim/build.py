@@ -79,10 +79,19 @@ class Problem:
 
 
 def _group_frames(layout: Layout, s: int, frame: str) -> set[str]:
-    """Frames rigidly attached to `frame` in slice s's tree (the hand with its fingers, a tool's parts)."""
+    """Frames rigidly attached to `frame` in slice s's tree (the hand with its fingers, a tool's parts).
+    On the world's link, `frame` with its supports (its ancestors): an object lifted off a table may
+    graze that table, but not the other objects resting on it."""
     model = layout.trees[layout.tree_of[s]].model
-    link = model.link_of[model.index[frame]]
-    return {name for i, name in enumerate(model.names) if model.link_of[i] == link}
+    i = model.index[frame]
+    link = model.link_of[i]
+    if link != model.n_links:
+        return {name for k, name in enumerate(model.names) if model.link_of[k] == link}
+    group = set()
+    while i >= 0:
+        group.add(model.names[i])
+        i = int(model.parent[i])
+    return group
 
 
 def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry],

@@ -36,9 +36,11 @@ def _segments_of(problem: Problem | _Variables, frame: str) -> list:
     return [seg for seg in problem.modes.segments if seg.frame == frame]
 
 
-def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, modes: ModePlan, grid: TimeGrid) -> np.ndarray:
+def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, modes: ModePlan,
+             grid: TimeGrid) -> np.ndarray:
     """A start guess on (layout, modes, grid) from the solution of `prev`: robot joints interpolated in
-    time, object blocks copied from the same mode segment (per-slice blocks from the nearest slice)."""
+    time, object blocks copied from the same mode segment (free and sliding objects moved on in time,
+    `_flight_guess`)."""
     new = _Variables(layout, modes, grid)
     x = new.layout.x0.copy()
     nr = new.layout.n_robot
@@ -47,6 +49,7 @@ def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, mod
     q_prev = np.vstack((home, prev.layout.robot_joints(x_prev)))
     q_new = np.column_stack([np.interp(new.grid.times, t_prev, q_prev[:, j]) for j in range(nr)])
     x[: new.grid.T * nr] = q_new.ravel()
+    pk_prev = None
     for s in range(new.grid.T):
         model = new.layout.trees[new.layout.tree_of[s]].model
         for block in model.blocks:
@@ -61,15 +64,31 @@ def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, mod
             if k >= len(prev_segs):
                 continue
             pseg = prev_segs[k]
+            pcols = prev.layout.block_columns(block.frame, pseg.start)
+            if pcols is None or len(pcols) != len(cols):
+                continue
+            x[cols] = x_prev[pcols]
             if seg.kind in DYNAMIC_KINDS:
-                span = np.arange(pseg.start, pseg.end + 1)
-                ps = int(span[np.argmin(np.abs(prev.grid.times[span] - new.grid.times[s]))])
-            else:
-                ps = pseg.start
-            pcols = prev.layout.block_columns(block.frame, ps)
-            if pcols is not None and len(pcols) == len(cols):
-                x[cols] = x_prev[pcols]
+                pk_prev = pk_prev or PathKinematics(prev.layout, x_prev)
+                x[cols] += _flight_guess(pk_prev, prev, model, block, pseg, new.grid.times[s])
     return np.clip(x, new.layout.lb, new.layout.ub)
+
+
+def _flight_guess(pk: PathKinematics, prev: Problem | _Variables, model, block, pseg, t: float) -> np.ndarray:
+    """The change of a free or sliding object's joint values from its segment's first slice to time t,
+    moving its origin linearly in time through the earlier level's slices of the segment and on to
+    where the next mode takes it over: a thrown or hit object's start guess travels instead of waiting."""
+    knots = list(range(pseg.start, min(pseg.end + 1, prev.grid.T - 1) + 1))
+    times = prev.grid.times[knots]
+    P = np.array([pk.pos(block.frame, k) for k in knots])
+    shift = np.array([np.interp(t, times, P[:, i]) for i in range(3)]) - P[0]
+    delta = np.zeros(block.size)
+    parent = model.frames[model.index[block.frame]].parent
+    if block.type.name == "free":
+        delta[:3] = shift if parent is None else pk.rot(parent, pseg.start).T @ shift
+    elif block.type.name == "transXYPhi":
+        delta[:2] = (pk.rot(parent, pseg.start).T @ shift)[:2]
+    return delta
 
 
 def _robot_frames(problem: Problem | _Variables) -> set[str]:
