@@ -58,26 +58,39 @@ def test_an_infeasible_decision_is_learned_and_pruned_elsewhere():
     assert "(grasp baxterR stickTip)" not in {c.decision for c in stick.children}  # the hook is held
 
 
-def test_problem_05_search_finds_a_verified_plan_into_the_bucket(tmp_path: Path):
-    """The golden search: within a generous bound (not a timing test), a skeleton that puts the blue
-    ball on the bucket, path-feasible and accepted by `lgp verify`."""
-    out = tmp_path / "s05"
-    result = CliRunner().invoke(main, ["solve", str(SCENES / "tool_use" / "problem-05.g"), str(DOMAINS / "tool_use.g"),
+def _golden_search(tmp_path: Path, problem: str, accepted: set[tuple[str, ...]]) -> None:
+    """Within a generous bound (not a timing test), a skeleton of the accepted set, path-feasible and
+    accepted by `lgp verify`, with every node tried in tree.json."""
+    out = tmp_path / problem
+    result = CliRunner().invoke(main, ["solve", str(SCENES / "tool_use" / f"{problem}.g"), str(DOMAINS / "tool_use.g"),
                                        "--max-depth", "3", "--time-limit", "600", "--quiet", "-o", str(out)])
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())
     (first,) = summary["solutions"]
+    assert tuple(first["skeleton"]) in accepted, first["skeleton"]
+    checked = CliRunner().invoke(main, ["verify", str(out / first["folder"] / "plan.json")])
+    assert checked.exit_code == 0, checked.output
+    tree = json.loads((out / "tree.json").read_text())
+    assert len(tree["nodes"]) == summary["stats"]["nodes"]
+
+
+def test_problem_05_search_finds_a_verified_plan_into_the_bucket(tmp_path: Path):
     accepted = {  # throw it, or hit it there with the stick (reference section 6, our action names)
         (f"(grasp {g} blueBall)", f"(throw {g} blueBall)", "(place3 blueBall bucket)") for g in ("baxterL", "baxterR")
     } | {
         (f"(grasp {g} stick)", f"({hit} stick blueBall{table})", "(place3 blueBall bucket)")
         for g in ("baxterL", "baxterR") for hit, table in (("hit", ""), ("hitSlide", " table1"))
     }
-    assert tuple(first["skeleton"]) in accepted, first["skeleton"]
-    checked = CliRunner().invoke(main, ["verify", str(out / first["folder"] / "plan.json")])
-    assert checked.exit_code == 0, checked.output
-    tree = json.loads((out / "tree.json").read_text())
-    assert len(tree["nodes"]) == summary["stats"]["nodes"]
+    _golden_search(tmp_path, "problem-05", accepted)
+
+
+def test_problem_01_search_brings_the_ball_in_with_the_hook(tmp_path: Path):
+    accepted = {  # the hook's tip or shaft moves the ball into the left gripper's reach
+        ("(grasp baxterR stick)", f"({action} {tool} redBall{table})", "(grasp baxterL redBall)")
+        for tool in ("stick", "stickTip") for action, table in (("push", " table1"), ("hitSlide", " table1"),
+                                                                ("hit", ""))
+    }
+    _golden_search(tmp_path, "problem-01", accepted)
 
 
 def test_learned_infeasibility_is_forgotten_below_a_decision_that_moves_the_object():

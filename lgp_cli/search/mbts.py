@@ -167,10 +167,10 @@ class Search:
     # -- the loop ------------------------------------------------------------------------
     # -- the loop ------------------------------------------------------------------------
     def _next_task(self) -> tuple[Node, tuple[str, ...]] | None:
-        """The next bound to compute, closest to a solution first: the cheapest path candidate, then
-        the cheapest sequence candidate, then pose bounds root-first along goal skeletons. Nodes
-        already being computed wait."""
-        for queue, levels in ((self._path, ("pose", "sequence", "path")), (self._seq, ("pose", "sequence"))):
+        """The next bound to compute: the cheapest sequence candidate (cheap, and its cost ranks the
+        path candidates), then the cheapest path candidate, then pose bounds root-first along goal
+        skeletons. Nodes already being computed wait."""
+        for queue, levels in ((self._seq, ("pose", "sequence")), (self._path, ("pose", "sequence", "path"))):
             waiting = []
             try:
                 while queue:
