@@ -17,17 +17,18 @@ $(STAMP): pyproject.toml | $(BIN)/python
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/lgp skeletons scenes/tool_use/problem-01.g domains/tool_use.g --depth 3 --limit 40
-	$(BIN)/lgp solve scenes/tool_use/problem-05.g domains/tool_use.g -o lgp-out/demo-throw \
-	  --skeleton "(grasp baxterL blueBall) (throw baxterL blueBall) (place3 blueBall bucket)"
-	$(BIN)/lgp verify lgp-out/demo-throw/plan.json
-	@echo "open lgp-out/demo-throw/replay.html in a browser to watch the throw"
+	$(BIN)/lgp skeletons scenes/tool_use/problem-01.g domains/tool_use.g --depth 3 --limit 10
+	$(BIN)/lgp solve scenes/tool_use/problem-01.g domains/tool_use.g --max-depth 3 -o lgp-out/demo-01
+	$(BIN)/lgp verify lgp-out/demo-01/sol-1/plan.json
+	@echo "open lgp-out/demo-01/sol-1/replay.html in a browser to watch the plan"
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/symbolic.py
+	$(BIN)/python benchmarks/optimize.py
+	$(BIN)/python benchmarks/search.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

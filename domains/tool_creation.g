@@ -1,31 +1,39 @@
 # Tool creation: the tool-use actions plus `attach` and `break`, so the robot can join pieces into
 # a longer stick or a hook, or take a tool apart (DESIGN section 5).
 #
-# Shapes tagged `attachable` are the regions where pieces may join. (attached X Y) says the regions
-# X and Y are fixed to each other; a world rule turns it into partOf both ways, so holding one piece
-# holds the whole tool and any of its pushers can act as the tool's tip.
+# Shapes tagged `attachable` are the regions where pieces may join. (mates X Y) (from the scene) says
+# regions X and Y belong to different pieces and carry the same mating label (or none), so an attach
+# may join them. (attached X Y) says the regions X and Y are fixed to each other (a scene may declare
+# it at the start); a world rule turns it into partOf both ways, so holding one piece holds the whole
+# tool and any of its pushers can act as the tool's tip.
+# (inHand G X): G grasps X's own piece, not a piece attached to it; on a break that side stays in hand.
 
 Include='tool_use.g'
 
-attachable, attached
+attachable, attached, mates, inHand
 
 ## attached pieces form one rigid tool
 Rule { X, Y, { (attached X Y) } { (attached Y X) (partOf X Y) (partOf Y X) } }
 
+## which piece the gripper itself grasps: the grasped shape and its piece, not across attachments
+Rule { G, X, { (grasped G X) } { (inHand G X) } }
+Rule { G, X, Y, { (inHand G X) (partOf X Y) (attached X Y)! } { (inHand G Y) } }
+Rule { G, X, { (inHand G X) (busy G)! } { (inHand G X)! } }
+
 ## attach: gripper G holds X; region Y of a free piece is brought to touch X and fixed to it
 DecisionRule attach {
   X, Y, G
-  { (gripper G) (holds G X) (attachable X) (attachable Y) (object Y) (held Y)! (partOf X Y)!
+  { (gripper G) (holds G X) (mates X Y) (held Y)! (partOf X Y)!
     (INFEASIBLE attach X Y G)! }
   { (attached X Y) (on Y ANY)! (animate Y)!
     (INFEASIBLE grasp ANY Y)! block(INFEASIBLE grasp ANY Y)
     geo(touch X Y) geo(overlap X Y) geo(stable X Y) }
 }
 
-## break: gripper G holds X; the attached piece Y comes off without force and falls free
+## break: gripper G holds X's piece; the attached piece Y comes off without force and falls free
 DecisionRule break {
   X, Y, G
-  { (gripper G) (holds G X) (attached X Y) }
+  { (gripper G) (inHand G X) (attached X Y) }
   { (attached X Y)! (attached Y X)! (partOf X Y)! (partOf Y X)! (holds ANY ANY)! (held ANY)! (animate Y)
     (INFEASIBLE grasp ANY Y)! block(INFEASIBLE grasp ANY Y)
     geo(dynamic Y) }

@@ -32,6 +32,7 @@ class PlanSpec:
     modes: list[dict] = field(default_factory=list)
     events: list[dict] = field(default_factory=list)
     settings: dict = field(default_factory=dict)
+    actions: list[dict] = field(default_factory=list)  # skeleton actions, e.g. an attach at its keyframe
 
     def mode(self, frame: str, kind: str, parent: str | None, start: int, end: int) -> PlanSpec:
         self.modes.append({"frame": frame, "kind": kind, "parent": parent, "start": start, "end": end})
@@ -41,13 +42,20 @@ class PlanSpec:
         self.events.append({"symbol": symbol, "frames": frames, "slice": s, "action": action})
         return self
 
+    def action(self, text: str, s: int) -> PlanSpec:
+        """Append skeleton action `text` (e.g. "attach a b baxterL") with its keyframe at slice s."""
+        name, *args = text.split()
+        self.actions.append({"index": len(self.actions) + 1, "action": f"({text})", "name": name, "args": args,
+                             "phase": float(len(self.actions) + 1), "time": float(self.times[s]), "slice": s})
+        return self
+
     def doc(self, scene: Path = SCENE) -> dict:
         sha = hashlib.sha256(scene.read_bytes()).hexdigest()
         return {
             "format": "lgp-plan", "version": 1, "lgp_version": "test",
             "inputs": {"scene": {"path": str(scene), "sha256": sha},
                        "domain": {"path": "domains/tool_use.g", "sha256": "0" * 64}},
-            "skeleton": {"actions": [], "entries": []}, "levels": [], "feasible": True, "cost": 0.0,
+            "skeleton": {"actions": self.actions, "entries": []}, "levels": [], "feasible": True, "cost": 0.0,
             "trajectory": {"level": "path", "times": self.times.tolist(), "joint_names": self.joint_names,
                            "joints": self.joints.tolist(),
                            "objects": {k: v.tolist() for k, v in self.objects.items()},

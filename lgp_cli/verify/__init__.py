@@ -3,8 +3,9 @@
 It reads plan.json (schema-checked), rebuilds every frame's motion from the recorded joint values and
 object poses, and measures each physical and geometric requirement with its own finite differences
 and signed distances (sharing only the kinematics and geometry layer with the optimizer): joint
-limits, the start configuration, stable/resting/flying/sliding modes, hits, keyframe contacts and
-collisions between and at slices. See `report.KINDS` for the kinds and units.
+limits, the start configuration, stable/resting/flying/sliding modes, attached pieces (from the scene
+and the skeleton's attach/break actions), hits, keyframe contacts and collisions between and at
+slices. See `report.KINDS` for the kinds and units.
 """
 
 from .errors import VerifyError

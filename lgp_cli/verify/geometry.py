@@ -15,7 +15,7 @@ from ..kin.errors import KinError
 from ..kin.model import KinModel
 from ..kin.shapes import coal_geometry
 from ..kin.world import World
-from ..lang.scene import Shape, ShapeType
+from ..lang.scene import Scene, Shape, ShapeType
 
 Group = tuple[str, str]  # ("link", link frame) or ("body", body root frame)
 
@@ -25,6 +25,21 @@ def group_of(model: KinModel, is_robot: np.ndarray, frame: str) -> Group:
     if is_robot[model.index[frame]]:
         return ("link", model.link_name(frame))
     return ("body", model.rigid_root(frame))
+
+
+def attached_roots(model: KinModel, scene: Scene, roots: set[str]) -> set[str]:
+    """`roots` (rigid-body roots) and every root joined to one of them, directly or through others, by an
+    attachment the scene declares: the pieces of one tool move together."""
+    out = set(roots)
+    pairs = [(model.rigid_root(a.first), model.rigid_root(a.second)) for a in scene.attachments]
+    grown = True
+    while grown:
+        grown = False
+        for a, b in pairs:
+            if (a in out) != (b in out):
+                out |= {a, b}
+                grown = True
+    return out
 
 
 def point_geometry() -> object:

@@ -1,6 +1,7 @@
 """Read a plan.json back for verification: schema check, scene path resolution, arrays with shapes.
 
-Only the trajectory matters here (times, joints, object poses, modes, events) plus `settings` for the
+Only the trajectory matters here (times, joints, object poses, modes, events), the skeleton's actions
+with their keyframe slices (what the plan claims to do, e.g. attach and break) and `settings` for the
 physics constants; the optimizer's own results (levels, violations) are deliberately ignored, so a
 plan is judged by what it does, not by what it claims. The JSON Schema is the shipped
 `lgp_cli/output/plan.schema.json`; every problem becomes a `VerifyError` naming the place in the file.
@@ -50,6 +51,20 @@ class KeyEvent:
 
 
 @dataclass(frozen=True)
+class Step:
+    """One action of the skeleton, e.g. `attach stickEnd tipBase baxterL` (index 2) at keyframe slice 9;
+    slice None when the plan places it on no slice."""
+
+    index: int
+    name: str
+    args: tuple[str, ...]
+    slice: int | None
+
+    def __repr__(self) -> str:
+        return f"Step({self.index}: {self.name} {' '.join(self.args)} at slice {self.slice})"
+
+
+@dataclass(frozen=True)
 class Physics:
     """Constants the plan was optimized with: gravity [m/s²] (acting along -z), Coulomb friction [-]."""
 
@@ -71,6 +86,7 @@ class PlanData:
     events: tuple[KeyEvent, ...]
     physics: Physics
     warnings: tuple[str, ...]
+    actions: tuple[Step, ...] = ()  # the skeleton's actions in plan order
 
     @property
     def slices(self) -> int:
@@ -172,6 +188,16 @@ def _events(items: list[dict], T: int, path: Path) -> tuple[KeyEvent, ...]:
     return tuple(out)
 
 
+def _steps(items: list[dict], T: int, path: Path) -> tuple[Step, ...]:
+    out = []
+    for i, a in enumerate(items):
+        if a["slice"] is not None and not 0 <= a["slice"] < T:
+            raise VerifyError(f"{path}: skeleton.actions[{i}] ({a['action']}) at slice {a['slice']}, "
+                              f"outside 0..{T - 1}")
+        out.append(Step(a["index"], a["name"], tuple(a["args"]), a["slice"]))
+    return tuple(sorted(out, key=lambda step: step.index))
+
+
 def read_plan(path: str | Path) -> PlanData:
     """Load and check a plan file; raises VerifyError (NoTrajectory if the plan has none)."""
     path = Path(path)
@@ -210,4 +236,5 @@ def read_plan(path: str | Path) -> PlanData:
         objects[name] = arr
     warnings = _hash_warnings(scene, scene_path, path)
     return PlanData(path, scene_path, times, names, joints, objects, _modes(traj["modes"], T, path),
-                    _events(traj["events"], T, path), _physics(doc["settings"], path), tuple(warnings))
+                    _events(traj["events"], T, path), _physics(doc["settings"], path), tuple(warnings),
+                    _steps(doc["skeleton"]["actions"], T, path))

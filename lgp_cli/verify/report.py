@@ -30,6 +30,9 @@ KINDS: dict[str, Kind] = {k.name: k for k in (
                                   "to its body)"),
     Kind("stable rotation", "rad", "held/attached frame turned relative to its parent (or a body part relative "
                                    "to its body)"),
+    Kind("attached position", "m", "attached piece moved relative to the piece it is attached to (from the "
+                                    "scene or its attach keyframe until a break)"),
+    Kind("attached rotation", "rad", "attached piece turned relative to the piece it is attached to"),
     Kind("rest position", "m", "placed (stableOn) or initial frame moved relative to its support"),
     Kind("rest rotation", "rad", "placed (stableOn) or initial frame turned relative to its support"),
     Kind("rest height", "m", "placed frame not at its resting height on the support's top"),
@@ -40,6 +43,7 @@ KINDS: dict[str, Kind] = {k.name: k for k in (
     Kind("impulse momentum", "kg·m/s", "momentum change of the two frames of a hit does not cancel"),
     Kind("impulse direction", "m/s", "hit frame's velocity change not along the contact normal"),
     Kind("touch", "m", "|signed distance| of the two frames of a touch event"),
+    Kind("attach touch", "m", "|signed distance| of the two regions of an attach at its keyframe"),
     Kind("inside", "m", "gripper point outside the object's shape"),
     Kind("above", "m", "object centre not over the support's top face"),
     Kind("collision", "m", "penetration depth of a contact pair outside intended contacts"),

@@ -7,6 +7,7 @@ from collections.abc import Callable, Iterable
 
 from ..context import Context
 from ..report import Finding, Unchecked
+from .attach import check_attach
 from .collisions import check_collisions
 from .coverage import check_coverage
 from .events import check_above, check_inside, check_touch
@@ -25,6 +26,7 @@ CHECKS: dict[str, Check] = {
     "joint limits": check_joint_limits,
     "start": check_start,
     "stable": check_stable,
+    "attach": check_attach,
     "rest": check_rest,
     "flight": check_flight,
     "slide": check_slide,

@@ -9,6 +9,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from ..context import Context
+from ..geometry import attached_roots
 from ..report import Finding, Unchecked
 from ..rotations import relative_angle
 
@@ -50,9 +51,10 @@ def check_rest(ctx: Context) -> Iterator[Finding | Unchecked]:
 
 
 def _static(ctx: Context) -> Iterator[Finding]:
-    """Listed bodies without any mode: their first listed frame keeps the scene's world pose."""
+    """Listed bodies without any mode: their first listed frame keeps the scene's world pose. A piece the
+    scene attaches to a body with a mode moves with it (the attach check holds it to that body)."""
     model = ctx.world.model
-    moded = {model.rigid_root(m.frame) for m in ctx.plan.modes}
+    moded = attached_roots(model, ctx.scene, {model.rigid_root(m.frame) for m in ctx.plan.modes})
     seen: set[str] = set()
     for i in ctx.motion.given:
         name = model.names[i]
