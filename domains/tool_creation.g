@@ -10,6 +10,9 @@
 
 Include='tool_use.g'
 
+## attach quality ("Attach 2.0"): weight of the cost on the regions' offset across their contact plane
+Weights { overlap=100 }
+
 attachable, attached, mates, inHand
 
 ## attached pieces form one rigid tool

@@ -161,7 +161,7 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
     from .kin.memory import keep_freed_memory
     from .kin.world import World
     from .logic.walk import StepError, follow, parse_decisions
-    from .optim.build import Settings
+    from .optim.build import OVERLAP_WEIGHT, Settings
     from .optim.nlp import SolverOptions
     from .optim.solve import level_row, optimize_skeleton
     from .output.write import write_plan
@@ -177,7 +177,10 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
             sep = ""
         if not sep or not name.strip() or table.get(name.strip(), 0) <= 0:
             raise click.BadParameter(f"'{item}': expected ACTION=SECONDS, e.g. throw=0.5", param_hint="--duration")
-    settings = Settings(steps=steps, collisions=collisions, friction=friction, durations=table)
+    weights = problem.domain.weights
+    settings = Settings(steps=steps, collisions=collisions, friction=friction,
+                        durations={**problem.domain.durations, **table},
+                        overlap=weights.get("overlap", OVERLAP_WEIGHT))
     options = SolverOptions(tolerance=tolerance, max_seconds=max_seconds, polish=polish)
     target = Path(outdir) if outdir else Path("lgp-out") / Path(scene).stem
     if skeleton_text is None:

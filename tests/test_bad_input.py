@@ -62,6 +62,9 @@ DOMAIN_CASES = [
     ("fact outside START_STATE", MINIMAL_DOMAIN + "(held redBall)\n", "a fact outside START_STATE", 7, 1),
     ("two symbols on one line", "QUIT ANY\n", "one node with 2 names", 1, 1),
     ("unknown FOL_World parameter", "FOL_World { hasWiat=false }\n", "unknown FOL_World parameter 'hasWiat'", 1, 13),
+    ("duration of no action", MINIMAL_DOMAIN + "Durations { thorw=1.2 }\n", "'thorw' is no decision rule", 7, 13),
+    ("duration not positive", MINIMAL_DOMAIN + "Durations { throw=0 }\n", "throw must be a positive number", 7, 13),
+    ("unknown weight", MINIMAL_DOMAIN + "Weights { overlp=10 }\n", "unknown weight 'overlp'", 7, 11),
 ]
 
 

@@ -113,3 +113,16 @@ def test_break_separates_an_attached_piece(tmp_path: Path):
             assert {"(attached a b)", "(attached b a)", "(held b)", "(holds baxterR b)"} <= facts
     assert "(held b)" not in facts and "(attached a b)" not in facts and "(animate b)" in facts
     assert geometry[1] == ["(touch a b)", "(overlap a b)", "(stable a b)"] and geometry[2] == ["(dynamic b)"]
+
+
+def test_a_domain_sets_phase_durations_and_the_command_line_overrides_them(tmp_path: Path):
+    domain = tmp_path / "slow.g"
+    domain.write_text(f"Include='{DOMAINS / 'tool_use.g'}'\nDurations {{ grasp=2.5 throw=0.9 }}\n")
+    skeleton = "(grasp baxterL blueBall) (throw baxterL blueBall)"
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["solve", str(SCENES / "tool_use" / "problem-05.g"), str(domain), "--skeleton",
+                                       skeleton, "--level", "sequence", "--duration", "throw=0.7", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    plan = json.loads((out / "plan.json").read_text())
+    assert plan["settings"]["durations"] == {"grasp": 2.5, "throw": 0.7}
+    assert plan["trajectory"]["times"] == pytest.approx([0.0, 2.5, 3.2])

@@ -289,3 +289,49 @@ def test_a_re_solve_continues_from_the_multipliers_by_row_name(throw_setup):
     lam_h, lam_g = state.arrays(big)
     np.testing.assert_array_equal(lam_h, np.arange(1, len(keys) + 1))
     assert lam_g.shape == (big.m_ineq,) and not lam_g.any()
+
+
+ATTACH = "(grasp baxterL shaftA) (attach endA baseB baxterL)"
+
+
+def _attach_problem(settings: Settings, level: str = "pose"):
+    scene = load_scene(SCENES / "creation" / "two-sticks.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    steps = follow(problem.logic, problem.start, parse_decisions(ATTACH))
+    world = World(scene)
+    entries = build_skeleton([s.geometry for s in steps])
+    return world, build_problem(world, entries, [s.decision.rule for s in steps], level, settings)
+
+
+def test_attach_quality_is_an_exact_cost_on_the_offset_across_the_contact_face():
+    world, problem = _attach_problem(Settings(collisions="off"))
+    term = next(t for t in problem.terms if t.name == "overlap")
+    assert term.frames == ("endA", "baseB") and term.kind == "sos"
+    nlp = problem.nlp
+    x = problem.layout.x0 + 0.05 * np.random.default_rng(5).standard_normal(nlp.n)
+    values, J = _dense(nlp, "sos", x)
+    h = 1e-6
+    fd = np.empty_like(J)
+    for i in range(nlp.n):
+        e = np.zeros(nlp.n)
+        e[i] = h
+        fd[:, i] = (_dense(nlp, "sos", x + e)[0] - _dense(nlp, "sos", x - e)[0]) / (2 * h)
+    assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max())
+
+
+def test_attach_joins_the_regions_face_to_face_and_the_domain_sets_the_weight():
+    """At the pose level the two caps touch and end centred on each other (the overlap cost near zero);
+    the weight is the domain's Weights { overlap=… }."""
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.nlp import solve_nlp
+
+    domain = load_domain(DOMAINS / "tool_creation.g")
+    assert domain.weights["overlap"] > 0
+    offsets = []
+    for weight in (domain.weights["overlap"], 1e-6):
+        world, problem = _attach_problem(Settings(overlap=weight))
+        x, result, _ = solve_nlp(problem.nlp, "pose", problem.layout.x0, SolverOptions())
+        assert result.feasible, result.violations
+        term = next(t for t in problem.terms if t.name == "overlap")
+        offsets.append(np.linalg.norm(term.values(PathKinematics(problem.layout, x)) / term.scale))
+    assert offsets[0] < 5e-3 < 1e-2 < offsets[1]  # [m] centred with the cost, a corner-ish join without

@@ -75,6 +75,8 @@ class Domain:
     rules: tuple[Rule, ...]
     decisions: tuple[Rule, ...]
     warnings: list[str] = field(default_factory=list)
+    durations: dict[str, float] = field(default_factory=dict)  # action name -> phase duration [s]
+    weights: dict[str, float] = field(default_factory=dict)  # optimizer weights, e.g. overlap (attach quality)
 
     @property
     def quit_rules(self) -> tuple[Rule, ...]:
@@ -87,6 +89,8 @@ class Domain:
         return (f"Domain({self.path}: {len(self.symbols)} symbols, {len(self.decisions)} decisions, "
                 f"{len(self.rules)} rules)")
 
+
+WEIGHT_KEYS = ("overlap",)  # what a domain's Weights { } may set
 
 _PARAM_KEYS = {"hasWait": "has_wait", "gamma": "gamma", "stepCost": "step_cost", "timeCost": "time_cost",
                "deadEndCost": "dead_end_cost", "maxHorizon": "max_horizon"}
@@ -104,6 +108,7 @@ class _DomainBuilder:
         start: tuple[Literal, ...] = ()
         rules: list[Rule] = []
         decisions: list[Rule] = []
+        tables: dict[str, dict[str, tuple[float, object]]] = {}
         for node in self.graph:
             head = node.keys[0] if node.keys else ""
             if head == "DecisionRule":
@@ -114,6 +119,8 @@ class _DomainBuilder:
                 rules.append(self._rule(node, None))
             elif head == "FOL_World":
                 params = self._params(node)
+            elif head in ("Durations", "Weights"):
+                tables[head] = self._numbers(node, head)
             elif head == "START_STATE":
                 start = self._literals(self._graph_of(node, "START_STATE"), set(), allow_vars=False)
             elif head in ("REWARD", "Quit"):
@@ -129,15 +136,34 @@ class _DomainBuilder:
                     symbols.append(node.key)
             else:
                 raise LangError(f"unexpected node '{' '.join(node.keys)}' in a domain; expected a symbol, "
-                                "FOL_World, START_STATE, Rule or DecisionRule", node.pos)
+                                "FOL_World, Durations, Weights, START_STATE, Rule or DecisionRule", node.pos)
         names = [d.name for d in decisions]
         for i, name in enumerate(names):
             if name in names[:i]:
                 raise LangError(f"decision rule '{name}' is defined twice", decisions[i].pos)
-        domain = Domain(self.path, tuple(symbols), params, start, tuple(rules), tuple(decisions), self.warnings)
+        for name, (_, pos) in tables.get("Durations", {}).items():
+            if name not in names:
+                raise LangError(f"Durations: '{name}' is no decision rule of this domain; known: {', '.join(names)}",
+                                pos)
+        for name, (_, pos) in tables.get("Weights", {}).items():
+            if name not in WEIGHT_KEYS:
+                raise LangError(f"Weights: unknown weight '{name}'; known: {', '.join(WEIGHT_KEYS)}", pos)
+        domain = Domain(self.path, tuple(symbols), params, start, tuple(rules), tuple(decisions), self.warnings,
+                        {k: v for k, (v, _) in tables.get("Durations", {}).items()},
+                        {k: v for k, (v, _) in tables.get("Weights", {}).items()})
         if not domain.quit_rules:
             self.warnings.append(f"{self.path}: no rule has (QUIT) as an effect, so no plan can ever end")
         return domain
+
+    def _numbers(self, node: Node, what: str) -> dict[str, tuple[float, object]]:
+        """`Durations { throw=1.2 }`, `Weights { overlap=100 }`: positive numbers by name (with positions)."""
+        out = {}
+        for entry in self._graph_of(node, what):
+            value = entry.value
+            if not isinstance(value, float) or isinstance(value, bool) or value <= 0:
+                raise LangError(f"{what}: {entry.key} must be a positive number", entry.pos)
+            out[entry.key] = (value, entry.pos)
+        return out
 
     def _graph_of(self, node: Node, what: str) -> Graph:
         if not isinstance(node.value, Graph):

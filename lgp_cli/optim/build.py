@@ -2,8 +2,9 @@
 
 Weights (sum-of-squares costs enter as scale = sqrt(weight)): homing 1e-2 on robot joints, control
 cost 1 on joint velocities (pose: none; sequence: between keyframes) or 1e-1 on accelerations (path),
-collision penalty 1e2 below a 2 cm margin (sequence), collisions as hard inequalities d >= 2 mm (path,
-unless `collisions` says otherwise). Physics (flight, sliding, impulses) exists at the path level only.
+attach quality (overlap) 1e2, collision penalty 1e2 below a 2 cm margin (sequence), collisions as hard
+inequalities d >= 2 mm (path, unless `collisions` says otherwise). Physics (flight, sliding, impulses)
+exists at the path level only.
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from .features import (
     MidpointCollisions,
     NoJump,
     OnSurface,
+    Overlap,
     QuatNorm,
     Term,
 )
@@ -43,8 +45,10 @@ from .timing import TimeGrid, make_grid
 INSIDE_MARGIN = 0.002  # [m] the gripper point stays this far inside the object's box
 ABOVE_MARGIN = 0.01  # [m]
 PENALTY_MARGIN = 0.02  # [m]
+PENALTY_SCALE = 10.0  # sqrt of the sequence level's collision penalty weight
 HARD_MARGIN = 0.002  # [m]
 BROAD_PHASE = 0.05  # [m] collision rows whose bounding spheres are this far apart skip the exact query
+OVERLAP_WEIGHT = 100.0  # attach quality: 4 cm off centre costs 0.16, against homing's 1e-2 per rad²
 PRUNE_DISTANCE = 0.15  # [m] pairs farther apart than this at every slice of the start guess are left out
 
 
@@ -55,10 +59,11 @@ class Settings:
     friction: float = 0.0  # Coulomb coefficient of sliding (dynamicOn)
     gravity: float = 9.81  # [m/s²]
     durations: dict = field(default_factory=dict)  # action name -> phase duration [s]
+    overlap: float = OVERLAP_WEIGHT  # weight of the attach quality cost (a domain's Weights { overlap=… })
 
     def as_dict(self) -> dict:
         return {"steps": self.steps, "collisions": self.collisions, "friction": self.friction,
-                "gravity": self.gravity, "durations": dict(self.durations)}
+                "gravity": self.gravity, "durations": dict(self.durations), "overlap": self.overlap}
 
 
 @dataclass
@@ -215,6 +220,11 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
             term = _distance(world, e.frames, (s,), "touch")
             touches[(*e.frames, s)] = term
             terms.append(term)
+        elif e.symbol == "overlap":
+            shape = world.scene.frames[e.frames[0]].shape
+            half = np.asarray(shape.size[:3]) / 2 if shape is not None and len(shape.size) >= 3 else np.ones(3)
+            terms.append(Overlap("overlap", "sos", e.frames, (s,) * 3, scale=float(np.sqrt(settings.overlap)), s=s,
+                                 half=np.maximum(half, 1e-3)))
         elif e.symbol == "touchWhile":
             last = T - 1 if e.end == OPEN else grid.slice_of(e.end)
             terms.append(_distance(world, e.frames, tuple(range(s, last + 1)), "touchWhile"))
@@ -235,14 +245,16 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
     return problem
 
 
+def hard_collisions(settings: Settings, level: str) -> bool:
+    """Whether collisions are hard inequalities at this level."""
+    return settings.collisions == "hard" or (settings.collisions == "auto" and level == "path")
+
+
 def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: Settings,
                       level: str) -> dict[tuple[str, str], int]:
     """Pairs closer than half the hard margin somewhere in solution x that the problem did not watch,
     with the first slice where that happens."""
-    mode = settings.collisions
-    if mode == "auto":
-        mode = "hard" if level == "path" else "off"
-    if mode != "hard":
+    if not hard_collisions(settings, level):
         return {}
     intended = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
     near = _pairs_for_slices(world, problem.layout, intended, x, HARD_MARGIN * 0.5)
@@ -381,7 +393,7 @@ def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[Ske
                                             spheres=spheres[keep_p], margin=HARD_MARGIN, broad=BROAD_PHASE,
                                             intervals=[intervals[p] for p in keep_p]))
         return terms
-    return [Collisions("collision", "sos", (), slices, scale=10.0, pairs=pairs, pair_slices=pair_slices,
+    return [Collisions("collision", "sos", (), slices, scale=PENALTY_SCALE, pairs=pairs, pair_slices=pair_slices,
                        queries=queries, spheres=spheres, margin=PENALTY_MARGIN, broad=PENALTY_MARGIN)]
 
 

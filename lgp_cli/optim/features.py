@@ -330,6 +330,31 @@ class Flight(Term):
 
 
 @dataclass(repr=False)
+class Overlap(Term):
+    """Attach quality at slice s: B's origin offset from A's across the contact face,
+    (I − n nᵀ)(p_B − p_A) (3 rows), n = R_A e_k the normal of the face of A's box through which the
+    direction to B leaves (k the axis maximising |(R_Aᵀ(p_B − p_A))_k| / half_k). Zero when two regions
+    meet face to face and centred; it grows as they slide towards edge or corner contact, where the
+    overlap shrinks. n turns with A (dn = ω_A × n), so the Jacobian is exact where k does not change."""
+
+    half: np.ndarray = field(default_factory=lambda: np.ones(3))  # A's box half-sizes [m]
+    s: int = 0
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        a, b = self.frames
+        s = self.s
+        R = pk.rot(a, s)
+        d = pk.pos(b, s) - pk.pos(a, s)
+        k = int(np.argmax(np.abs(R.T @ d) / self.half))
+        n = R[:, k]
+        value = d - n * (n @ d)
+        Jw = pk.jang(a, s)
+        J = ((np.eye(3) - np.outer(n, n)) @ (pk.jpos(b, s) - pk.jpos(a, s))
+             + (n @ d) * (_skew(n) @ Jw) + np.outer(n, np.cross(d, n)) @ Jw)
+        return self.scale * value, [(0, pk.columns(s), self.scale * J)]
+
+
+@dataclass(repr=False)
 class Impulse(Term):
     """A hit at slice s: m_A Δv_A + m_B Δv_B = 0 (3 rows) and Δv_B along the contact direction (3 rows
     u × Δv_B, rank 2), u = (p_B − w)/|p_B − w| from A's witness point w to B's origin; Δv = v(s→s+1) −

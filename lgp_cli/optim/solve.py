@@ -15,7 +15,15 @@ import numpy as np
 
 from ..kin.world import World
 from ..lang.vocabulary import GeoLiteral
-from .build import HARD_MARGIN, Problem, Settings, build_layout_for, build_problem, collisions_missed
+from .build import (
+    HARD_MARGIN,
+    Problem,
+    Settings,
+    build_layout_for,
+    build_problem,
+    collisions_missed,
+    hard_collisions,
+)
 from .evaluation import PathKinematics
 from .layout import Layout
 from .modes import DYNAMIC_KINDS, ModePlan
@@ -156,8 +164,19 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             plan.solutions[level] = x
             plan.timings[level] = earlier.timings.get(level, 0.0)
             continue
+        warm, spent = None, (0.0, 0)
+        if level == "path" and hard_collisions(settings, level):
+            # first without collisions (a start guess that cuts through things is a poor place to meet
+            # hard inequalities), then with them from there, continuing the multipliers
+            free = build_problem(world, entries, names, level, replace(settings, collisions="off"), x_init=start_guess)
+            x, result, warm = solve_nlp(free.nlp, level, free.layout.x0, options)
+            if result.feasible:
+                start_guess, spent = x, (result.seconds, result.iterations)
+            else:
+                warm = None
         problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
-        x, result, multipliers = solve_nlp(problem.nlp, level, problem.layout.x0, options)
+        x, result, multipliers = solve_nlp(problem.nlp, level, problem.layout.x0, options, warm=warm)
+        result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])
         keep: frozenset = frozenset()
         for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
             missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
