@@ -99,6 +99,16 @@ def _group_frames(layout: Layout, s: int, frame: str) -> set[str]:
     return group
 
 
+def _contact_frames(world: World, layout: Layout, s: int, frame: str) -> set[str]:
+    """The shapes a contact literal names: a frame with a shape itself (a tool's tip, not the rest of
+    the tool) and, while it rests, its supports (fingers picking an object may graze its table); a
+    frame without one its rigid group (a gripper marker stands for its fingers)."""
+    if world.scene.frames[frame].shape is None:
+        return _group_frames(layout, s, frame)
+    model = layout.trees[layout.tree_of[s]].model
+    return _group_frames(layout, s, frame) if model.link_of[model.index[frame]] == model.n_links else {frame}
+
+
 def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry],
               grid: TimeGrid) -> dict[int, set[frozenset]]:
     """Per slice, the pairs of frame groups that may touch: a mode's two sides, a touch at its slice."""
@@ -107,17 +117,17 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
         if seg.parent is None:
             continue
         for s in range(seg.start, seg.end + 1):
-            allowed[s].append((_group_frames(layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
+            allowed[s].append((_contact_frames(world, layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
         # lift-off and touch-down: an object leaving its parent (or arriving on it) is still (or
         # already) in contact in the slice next to the switch
         for s in (*range(seg.end + 1, min(seg.end + 2, grid.T)), *range(max(seg.start - 1, 0), seg.start)):
-            allowed[s].append((_group_frames(layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
+            allowed[s].append((_contact_frames(world, layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
     for e in entries:
         if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:
             first = max(grid.slice_of(e.start), 0)
             last = grid.T - 1 if e.end == OPEN else max(grid.slice_of(e.end), first)
             for s in range(max(first - 1, 0), min(last + 1, grid.T - 1) + 1):
-                allowed[s].append((_group_frames(layout, s, e.frames[0]), _group_frames(layout, s, e.frames[1])))
+                allowed[s].append(tuple(_contact_frames(world, layout, s, f) for f in e.frames))
     out: dict[int, set[frozenset]] = {}
     for s, groups in allowed.items():
         out[s] = {frozenset((a, b)) for ga, gb in groups for a in ga for b in gb if a != b}
