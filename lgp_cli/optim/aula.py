@@ -99,8 +99,8 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
             r, J, f = _stacked(nlp, x, lam_h, lam_g, mu)
             grad = J.T @ r
             JtJ = (J.T @ J).tocsc()
-            accepted = False
-            for _ in range(12):  # Levenberg–Marquardt: grow the damping until the step decreases f
+            accepted, grow = False, 2.0
+            for _ in range(12):  # Levenberg–Marquardt, damping by the gain ratio (Nielsen's rule)
                 A = JtJ + sp.identity(nlp.n, format="csc") * damping
                 delta = -spla.spsolve(A, grad)
                 big = np.max(np.abs(delta), initial=0.0)
@@ -108,11 +108,15 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
                     delta *= options.max_step / big
                 x_new = np.clip(x + delta, lb, ub)
                 f_new = _value(nlp, x_new, lam_h, lam_g, mu)
-                if f_new <= f - 1e-4 * abs(float(grad @ (x_new - x))) or f_new <= f:
+                d = x_new - x
+                predicted = -(2.0 * float(grad @ d) + float(d @ (JtJ @ d)))  # decrease of the GN model
+                gain = (f - f_new) / predicted if predicted > 0 else -1.0
+                if gain > 0:
                     accepted = True
-                    damping = max(damping / 3.0, 1e-6)
+                    damping = max(damping * max(1.0 / 3.0, 1.0 - (2.0 * gain - 1.0) ** 3), 1e-6)
                     break
-                damping *= 10.0
+                damping *= grow
+                grow *= 2.0
             steps += 1
             if not accepted:
                 break

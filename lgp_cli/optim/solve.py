@@ -166,10 +166,13 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             continue
         warm, spent = None, (0.0, 0)
         if level == "path" and hard_collisions(settings, level):
-            # first without collisions (a start guess that cuts through things is a poor place to meet
-            # hard inequalities), then with them from there, continuing the multipliers
-            free = build_problem(world, entries, names, level, replace(settings, collisions="off"), x_init=start_guess)
-            x, result, warm = solve_nlp(free.nlp, level, free.layout.x0, options)
+            # first with collisions as a penalty, to a loose tolerance (a start guess that cuts through
+            # things is a poor place to meet hard inequalities), then hard from there, continuing the
+            # multipliers
+            soft = build_problem(world, entries, names, level, replace(settings, collisions="penalty"),
+                                 x_init=start_guess)
+            x, result, warm = solve_nlp(soft.nlp, level, soft.layout.x0,
+                                        replace(options, tolerance=10 * options.tolerance))
             if result.feasible:
                 start_guess, spent = x, (result.seconds, result.iterations)
             else:
