@@ -7,6 +7,8 @@
 # it at the start); a world rule turns it into partOf both ways, so holding one piece holds the whole
 # tool and any of its pushers can act as the tool's tip.
 # (inHand G X): G grasps X's own piece, not a piece attached to it; on a break that side stays in hand.
+# A new or broken tool is a different tool: attach and break forget what the search learned about
+# pushing, hitting and throwing (block(...) ends learned INFEASIBLE facts at this decision).
 
 Include='tool_use.g'
 
@@ -30,6 +32,11 @@ DecisionRule attach {
     (INFEASIBLE attach X Y G)! }
   { (attached X Y) (on Y ANY)! (animate Y)!
     (INFEASIBLE grasp ANY Y)! block(INFEASIBLE grasp ANY Y)
+    (INFEASIBLE push ANY ANY ANY)! (INFEASIBLE hit ANY ANY)! (INFEASIBLE hitSlide ANY ANY ANY)!
+    (INFEASIBLE hitSlideAndSit ANY ANY ANY)! (INFEASIBLE slideAlong ANY ANY ANY ANY)! (INFEASIBLE throw ANY ANY)!
+    block(INFEASIBLE push ANY ANY ANY) block(INFEASIBLE hit ANY ANY) block(INFEASIBLE hitSlide ANY ANY ANY)
+    block(INFEASIBLE hitSlideAndSit ANY ANY ANY) block(INFEASIBLE slideAlong ANY ANY ANY ANY)
+    block(INFEASIBLE throw ANY ANY)
     geo(touch X Y) geo(overlap X Y) geo(stable X Y) }
 }
 
@@ -39,5 +46,10 @@ DecisionRule break {
   { (gripper G) (inHand G X) (attached X Y) }
   { (attached X Y)! (attached Y X)! (partOf X Y)! (partOf Y X)! (holds ANY ANY)! (held ANY)! (animate Y)
     (INFEASIBLE grasp ANY Y)! block(INFEASIBLE grasp ANY Y)
+    (INFEASIBLE push ANY ANY ANY)! (INFEASIBLE hit ANY ANY)! (INFEASIBLE hitSlide ANY ANY ANY)!
+    (INFEASIBLE hitSlideAndSit ANY ANY ANY)! (INFEASIBLE slideAlong ANY ANY ANY ANY)! (INFEASIBLE throw ANY ANY)!
+    block(INFEASIBLE push ANY ANY ANY) block(INFEASIBLE hit ANY ANY) block(INFEASIBLE hitSlide ANY ANY ANY)
+    block(INFEASIBLE hitSlideAndSit ANY ANY ANY) block(INFEASIBLE slideAlong ANY ANY ANY ANY)
+    block(INFEASIBLE throw ANY ANY)
     geo(dynamic Y) }
 }

@@ -101,3 +101,16 @@ def test_learned_infeasibility_is_forgotten_below_a_decision_that_moves_the_obje
     push = next(c for c in stick.children if c.decision == "(push stickTip redBall table1)")
     search._expand_node(push)
     assert "(grasp baxterL redBall)" in {c.decision for c in push.children}  # pushed: worth trying again
+
+
+def test_a_path_bound_out_of_time_is_undecided_and_tried_again_longer():
+    """With a tiny first path budget the throw's path bound runs out of time: it is not ruled out but
+    queued again with three times as long, until it is solved."""
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), str(SCENES / "tool_use" / "problem-05.g"),
+                    str(DOMAINS / "tool_use.g"), SearchOptions(max_depth=3, time_limit=600, path_budget=0.2))
+    result = search.run()
+    assert result.solutions and result.stats.retried >= 1
+    (solution,) = result.solutions
+    assert solution.plan.levels[-1].feasible and not solution.node.infeasible

@@ -43,6 +43,7 @@ class AulaResult:
     max_ineq: float
     seconds: float
     multipliers: Multipliers | None = None
+    timed_out: bool = False  # stopped by max_seconds before meeting the tolerance
 
 
 def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: float
@@ -141,4 +142,7 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
         lam_g = np.maximum(0.0, lam_g + 2 * mu * g)
         mu = min(mu * options.mu_growth, options.mu_max)
     state = Multipliers(dict(zip(nlp.row_keys("eq"), lam_h)), dict(zip(nlp.row_keys("ineq"), lam_g)), mu)
-    return AulaResult(x, steps, max_eq, max_ineq, time.perf_counter() - start, state)
+    seconds = time.perf_counter() - start
+    met = max_eq <= options.tolerance and max_ineq <= options.tolerance
+    return AulaResult(x, steps, max_eq, max_ineq, seconds, state,
+                      timed_out=not met and stalled < options.stall_rounds and seconds > options.max_seconds)

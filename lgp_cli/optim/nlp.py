@@ -256,9 +256,13 @@ def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
                        warm)
     max_eq, max_ineq, worst = nlp.violations(first.x)
     feasible = max_eq <= options.tolerance and max_ineq <= options.tolerance
-    status = "augmented Lagrangian: " + ("converged" if feasible else "constraints remain violated")
+    timed_out = first.timed_out and not feasible
+    status = "augmented Lagrangian: " + ("converged" if feasible else
+                                         f"time limit ({options.max_seconds:.3g} s)" if timed_out else
+                                         "constraints remain violated")
     best = (first.x, LevelResult(level, feasible, status, nlp.objective(first.x), max_eq, max_ineq,
-                                 first.iterations, first.seconds, options.tolerance, nlp.n, tuple(worst)))
+                                 first.iterations, first.seconds, options.tolerance, nlp.n, tuple(worst),
+                                 timed_out))
     if feasible and options.polish:
         nlp.damping = options.dampings[0]
         x, polished = _solve_once(nlp, level, first.x, options)

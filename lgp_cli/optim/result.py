@@ -40,6 +40,7 @@ class LevelResult:
     tolerance: float
     n_vars: int = 0
     violations: tuple[Violation, ...] = ()  # the worst few, largest first
+    timed_out: bool = False  # infeasible only because the time limit came first: undecided
 
 
 @dataclass(frozen=True)

@@ -164,6 +164,7 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             plan.solutions[level] = x
             plan.timings[level] = earlier.timings.get(level, 0.0)
             continue
+        budget = partial(_remaining, options, t0 + options.max_seconds)  # the level's stages share its time
         warm, spent = None, (0.0, 0)
         if level == "path" and hard_collisions(settings, level):
             # first with collisions as a penalty, to a loose tolerance (a start guess that cuts through
@@ -172,13 +173,13 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             soft = build_problem(world, entries, names, level, replace(settings, collisions="penalty"),
                                  x_init=start_guess)
             x, result, warm = solve_nlp(soft.nlp, level, soft.layout.x0,
-                                        replace(options, tolerance=10 * options.tolerance))
+                                        replace(budget(), tolerance=10 * options.tolerance))
             if result.feasible:
                 start_guess, spent = x, (result.seconds, result.iterations)
             else:
                 warm = None
         problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
-        x, result, multipliers = solve_nlp(problem.nlp, level, problem.layout.x0, options, warm=warm)
+        x, result, multipliers = solve_nlp(problem.nlp, level, problem.layout.x0, budget(), warm=warm)
         result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])
         keep: frozenset = frozenset()
         for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
@@ -188,7 +189,7 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             keep = keep | frozenset(missed) | problem.watched
             seconds, iterations = result.seconds, result.iterations
             problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
-            x, result, multipliers = solve_nlp(problem.nlp, level, x, options, warm=multipliers)
+            x, result, multipliers = solve_nlp(problem.nlp, level, x, budget(), warm=multipliers)
             result = replace(result, seconds=result.seconds + seconds, iterations=result.iterations + iterations)
         else:
             missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
@@ -204,6 +205,10 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             break
     plan.timings["total"] = time.perf_counter() - start
     return plan
+
+
+def _remaining(options: SolverOptions, deadline: float) -> SolverOptions:
+    return replace(options, max_seconds=max(deadline - time.perf_counter(), 0.05))
 
 
 def _with_events(traj: Trajectory, entries: list[SkeletonEntry], problem: Problem) -> Trajectory:

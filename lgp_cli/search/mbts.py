@@ -15,7 +15,7 @@ import itertools
 import time
 from collections import Counter, deque
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..kin.world import World
 from ..logic.engine import Logic, State
@@ -24,6 +24,9 @@ from ..optim.nlp import SolverOptions
 from ..optim.result import LevelResult, Plan
 from ..optim.solve import optimize_skeleton
 from .tree import Node
+
+EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
+TASKS_PER_WORKER = 4  # bounds submitted ahead per worker process
 
 
 @dataclass(frozen=True)
@@ -34,6 +37,8 @@ class SearchOptions:
     settings: Settings = field(default_factory=Settings)
     solver: SolverOptions = field(default_factory=SolverOptions)
     workers: int = 1  # bound computations in parallel processes (1: in this process)
+    path_budget: float = 15.0  # [s] a path bound's first time limit; one that runs out is tried again
+    # later with three times as long, up to solver.max_seconds, after the candidates not yet tried
 
 
 @dataclass
@@ -44,6 +49,7 @@ class SearchStats:
     feasible: Counter = field(default_factory=Counter)
     infeasible: Counter = field(default_factory=Counter)
     learned: int = 0  # INFEASIBLE facts added
+    retried: int = 0  # path bounds that ran out of time and were queued again with a longer limit
     seconds: float = 0.0
 
     def line(self, solutions: int, best: float | None) -> str:
@@ -86,30 +92,43 @@ class Search:
         self._queued_pose: set[int] = set()
         self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
-        self._path: list = []
+        self._path: list = []  # (attempt, sequence cost, id, node)
+        self._attempts: dict[int, int] = {}  # node id -> path bounds that ran out of time
         self._start = 0.0
 
     # -- bounds --------------------------------------------------------------------------
-    def _bound(self, node: Node, levels: tuple[str, ...]) -> Plan:
+    def _bound(self, node: Node, levels: tuple[str, ...], solver: SolverOptions | None = None) -> Plan:
         """The levels of node's skeleton, optimized in this process (cached)."""
+        solver = solver or self._solver_for(node, levels)
         plan = self.cache.get((node.skeleton(), levels[-1]))
         if plan is None:
             steps = [n.step for n in node.path()]
             plan = optimize_skeleton(self.world, self.scene_path, self.domain_path, [str(s.decision) for s in steps],
                                      [s.geometry for s in steps], levels=levels, settings=self.options.settings,
-                                     options=self.options.solver, earlier=self._earlier(node, levels))
+                                     options=solver, earlier=self._earlier(node, levels))
         return plan
+
+    def _solver_for(self, node: Node, levels: tuple[str, ...]) -> SolverOptions:
+        solver = self.options.solver
+        if levels[-1] != "path":
+            return solver
+        budget = min(self.options.path_budget * 3 ** self._attempts.get(node.id, 0), solver.max_seconds)
+        return replace(solver, max_seconds=budget)
 
     def _earlier(self, node: Node, levels: tuple[str, ...]) -> Plan | None:
         """The cached plan of the level below, whose solutions the new bound continues from."""
         return self.cache.get((node.skeleton(), levels[-2])) if len(levels) > 1 else None
 
     def _label_infeasible(self, node: Node, result: LevelResult) -> None:
-        """Rule out node's subtree; learn (INFEASIBLE decision) where its object last moved."""
+        """Rule out node's subtree; after a pose failure also learn (INFEASIBLE decision) where its
+        object last moved. A sequence or path failure belongs to the whole skeleton (and may be the
+        optimizer's), so it teaches nothing about the decision elsewhere."""
         reason = f"{result.level}: " + (str(result.violations[0]) if result.violations else result.status)
         for n in node.subtree():
             if not n.infeasible:
                 n.infeasible, n.why = True, reason
+        if result.level != "pose":
+            return
         decision = node.step.decision
         fact = ("INFEASIBLE", decision.rule, *decision.args)
         branch = node.parent
@@ -165,24 +184,16 @@ class Search:
                 self._expand.append(child)
 
     # -- the loop ------------------------------------------------------------------------
-    # -- the loop ------------------------------------------------------------------------
-    def _next_task(self) -> tuple[Node, tuple[str, ...]] | None:
+    def _next_task(self, allow_path: bool = True) -> tuple[Node, tuple[str, ...]] | None:
         """The next bound to compute: the cheapest sequence candidate (cheap, and its cost ranks the
-        path candidates), then the cheapest path candidate, then pose bounds root-first along goal
-        skeletons. Nodes already being computed wait."""
-        for queue, levels in ((self._seq, ("pose", "sequence")), (self._path, ("pose", "sequence", "path"))):
-            waiting = []
-            try:
-                while queue:
-                    entry = heapq.heappop(queue)
-                    node = entry[2]
-                    if node.id in self._busy:
-                        waiting.append(entry)
-                    elif not node.infeasible:
-                        return node, levels
-            finally:
-                for entry in waiting:
-                    heapq.heappush(queue, entry)
+        path candidates), then the cheapest path candidate not yet tried, then pose bounds root-first
+        along goal skeletons, and last path candidates that ran out of time before. Nodes already
+        being computed wait. Path bounds only when `allow_path` (they take longest: half the workers
+        at most, so the others keep exploring)."""
+        seq, path = ("pose", "sequence"), ("pose", "sequence", "path")
+        task = self._pop(self._seq, seq) or (self._pop(self._path, path, first_try=True) if allow_path else None)
+        if task is not None:
+            return task
         for node in list(self._pose):
             if node.infeasible or "pose" in node.results:
                 self._pose.remove(node)
@@ -190,6 +201,25 @@ class Search:
             target = next(n for n in node.path() if "pose" not in n.results)
             if target.id not in self._busy:
                 return target, ("pose",)
+        return self._pop(self._path, path) if allow_path else None
+
+    def _pop(self, queue: list, levels: tuple[str, ...], first_try: bool = False
+             ) -> tuple[Node, tuple[str, ...]] | None:
+        """The best entry of a heap whose node is free and not ruled out (optionally: never tried)."""
+        waiting = []
+        try:
+            while queue:
+                entry = heapq.heappop(queue)
+                node = entry[-1]
+                if node.infeasible:
+                    continue
+                if node.id in self._busy or (first_try and self._attempts.get(node.id, 0)):
+                    waiting.append(entry)
+                    continue
+                return node, levels
+        finally:
+            for entry in waiting:
+                heapq.heappush(queue, entry)
         return None
 
     def _apply(self, node: Node, levels: tuple[str, ...], plan: Plan) -> None:
@@ -199,17 +229,27 @@ class Search:
         level = levels[-1]
         result = plan.levels[-1]
         ok = result.feasible and result.level == level
+        undecided = (not ok and result.level == "path" and result.timed_out
+                     and self._solver_for(node, levels).max_seconds < self.options.solver.max_seconds)
         self.stats.computed[level] += 1
-        (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
+        if undecided:
+            self.stats.retried += 1
+        else:
+            (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
         if node.infeasible:
             return  # ruled out meanwhile by a learned fact
-        if not ok:
+        if undecided:
+            self._attempts[node.id] = self._attempts.get(node.id, 0) + 1  # again, later, longer
+            del self.cache[(node.skeleton(), level)]
+            node.results.pop(level, None)
+            heapq.heappush(self._path, (self._attempts[node.id], plan.levels[-2].cost, node.id, node))
+        elif not ok:
             self._label_infeasible(node, result)
         elif level == "pose":
             if node.terminal:
                 heapq.heappush(self._seq, (result.cost, node.id, node))
         elif level == "sequence":
-            heapq.heappush(self._path, (result.cost, node.id, node))
+            heapq.heappush(self._path, (0, result.cost, node.id, node))
         else:
             self.solutions.append(Solution(plan, time.perf_counter() - self._start, node))
 
@@ -229,24 +269,29 @@ class Search:
                 self.stats.seconds = now
                 if now > self.options.time_limit:
                     break
-                worked = False
-                while self._expand and not worked:  # one symbolic expansion per round
+                worked, expanded = False, 0
+                while self._expand and expanded < EXPANSIONS_PER_ROUND:  # symbolic expansion is cheap
                     node = self._expand.popleft()
                     if not node.infeasible:
                         self._expand_node(node)
                         worked = True
-                while len(inflight) < max(self.options.workers, 1):
-                    task = self._next_task()
+                        expanded += 1
+                # several tasks per worker in flight: results are applied in submission order, and a
+                # long bound at the head must not leave the other workers idle meanwhile
+                while len(inflight) < max(self.options.workers, 1) * (TASKS_PER_WORKER if pool else 1):
+                    paths = sum(1 for _, levels, _ in inflight if levels[-1] == "path")
+                    task = self._next_task(allow_path=paths < max(self.options.workers // 2, 1))
                     if task is None:
                         break
                     node, levels = task
                     self._busy.add(node.id)
                     cached = self.cache.get((node.skeleton(), levels[-1]))
+                    solver = self._solver_for(node, levels)
                     if cached is not None or pool is None:
-                        inflight.append((node, levels, cached or self._bound(node, levels)))
+                        inflight.append((node, levels, cached or self._bound(node, levels, solver)))
                     else:
                         inflight.append((node, levels, pool.submit(_worker_bound, node.skeleton(), levels,
-                                                                   self._earlier(node, levels))))
+                                                                   self._earlier(node, levels), solver)))
                 if inflight:  # results are applied in submission order: deterministic per worker count
                     node, levels, outcome = inflight.popleft()
                     plan = outcome if isinstance(outcome, Plan) else outcome.result()
@@ -285,11 +330,12 @@ def _worker_start(scene_path: str, domain_path: str, options: SearchOptions) -> 
     _WORKER.update(problem=problem, world=World(scene), scene=scene_path, domain=domain_path, options=options)
 
 
-def _worker_bound(skeleton: tuple[str, ...], levels: tuple[str, ...], earlier: Plan | None) -> Plan:
+def _worker_bound(skeleton: tuple[str, ...], levels: tuple[str, ...], earlier: Plan | None,
+                  solver: SolverOptions) -> Plan:
     from ..logic.walk import follow, parse_decisions
 
     problem, options = _WORKER["problem"], _WORKER["options"]
     steps = follow(problem.logic, problem.start, parse_decisions(" ".join(skeleton)))
     return optimize_skeleton(_WORKER["world"], _WORKER["scene"], _WORKER["domain"], [str(s.decision) for s in steps],
                              [s.geometry for s in steps], levels=levels, settings=options.settings,
-                             options=options.solver, earlier=earlier)
+                             options=solver, earlier=earlier)
