@@ -4,7 +4,8 @@ Keyframe problems couple nonlinear equalities (an object must not jump at a swit
 touch the ball) whose curvature a Gauss–Newton model ignores; an interior-point method on that model
 takes overlong steps and cycles. The reference system's remedy works well here: fold the constraints
 into a sum of squares (μ (h + λ/2μ)² for equalities, the same for active inequalities), minimise it by
-Levenberg–Marquardt steps no longer than `max_step`, then update λ and grow μ. IPOPT then polishes.
+Levenberg–Marquardt steps no longer than `max_step`, then update λ and grow μ. With `--polish`,
+IPOPT refines the result.
 """
 
 from __future__ import annotations

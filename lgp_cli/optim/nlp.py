@@ -1,9 +1,10 @@
-"""Terms assembled into one NLP with a fixed sparsity structure, solved with IPOPT (cyipopt).
+"""Terms assembled into one NLP with a fixed sparsity structure, and its solve.
 
 min Σ_cost r(x)²  s.t.  h(x) = 0,  g(x) <= 0,  lb <= x <= ub.
-The Hessian is Gauss–Newton, 2·J_rᵀJ_r + damping·I (constraint curvature ignored): exact enough near a
-solution of a sum of squares and far cheaper than a quasi-Newton approximation on path problems. `build_nlp`
-is pure; `solve_nlp` is the thin IPOPT call.
+`solve_nlp` runs the augmented-Lagrangian Gauss–Newton solver (`aula.py`) and, when asked, an IPOPT
+polish (cyipopt) whose Hessian is Gauss–Newton, 2·J_rᵀJ_r + damping·I plus a multiplier-weighted
+constraint proxy: exact enough near a solution of a sum of squares and far cheaper than a
+quasi-Newton approximation on path problems.
 """
 
 from __future__ import annotations
