@@ -335,3 +335,17 @@ def test_attach_joins_the_regions_face_to_face_and_the_domain_sets_the_weight():
         term = next(t for t in problem.terms if t.name == "overlap")
         offsets.append(np.linalg.norm(term.values(PathKinematics(problem.layout, x)) / term.scale))
     assert offsets[0] < 5e-3 < 1e-2 < offsets[1]  # [m] centred with the cost, a corner-ish join without
+
+
+def test_a_push_exempts_the_tools_tip_and_not_its_shaft():
+    """The hook's tip may touch the ball at the push; its shaft never may (it is watched)."""
+    from lgp_cli.optim.build import _intended, build_layout_for
+
+    world, steps = world_and_steps("problem-01.g", "(grasp baxterR stick) (push stickTip redBall table1) "
+                                                   "(grasp baxterL redBall)")
+    entries = build_skeleton([s.geometry for s in steps])
+    grid, modes, layout = build_layout_for(world, entries, [s.decision.rule for s in steps], "path", Settings())
+    intended = _intended(world, layout, modes, entries, grid)
+    pushing = range(grid.keyframes[1], grid.keyframes[2])
+    assert all(frozenset(("stickTip", "redBall")) in intended[s] for s in pushing)
+    assert not any(frozenset(("stick", "redBall")) in intended[s] for s in range(grid.T))
