@@ -38,6 +38,20 @@ def _dense(nlp, kind: str, x: np.ndarray):
     return values, sp.csr_matrix((data, (group.rows, group.cols)), shape=(group.m, nlp.n)).toarray()
 
 
+def assert_jacobian_matches_finite_differences(evaluate, x: np.ndarray, what: object = "", tol: float = 1e-6
+                                               ) -> None:
+    """evaluate(x) -> (values (m,), Jacobian (m, n)); central differences with h = 1e-6, error at most
+    tol relative to the largest entry (at least 1)."""
+    values, J = evaluate(x)
+    h = 1e-6
+    fd = np.empty_like(J)
+    for i in range(len(x)):
+        e = np.zeros(len(x))
+        e[i] = h
+        fd[:, i] = (evaluate(x + e)[0] - evaluate(x - e)[0]) / (2 * h)
+    assert np.abs(J - fd).max() <= tol * max(1.0, np.abs(fd).max()), what
+
+
 @pytest.mark.parametrize("level,steps", [("sequence", 10), ("path", 3)])
 def test_assembled_jacobians_match_finite_differences(throw_setup, level: str, steps: int):
     world, plan_steps = throw_setup
@@ -46,17 +60,9 @@ def test_assembled_jacobians_match_finite_differences(throw_setup, level: str, s
                             Settings(steps=steps, collisions="off"))
     nlp = problem.nlp
     x = problem.layout.x0 + 0.05 * np.random.default_rng(3).standard_normal(nlp.n)
-    h = 1e-6
     for kind in ("sos", "eq", "ineq"):
-        values, J = _dense(nlp, kind, x)
-        if not len(values):
-            continue
-        fd = np.empty_like(J)
-        for i in range(nlp.n):
-            e = np.zeros(nlp.n)
-            e[i] = h
-            fd[:, i] = (_dense(nlp, kind, x + e)[0] - _dense(nlp, kind, x - e)[0]) / (2 * h)
-        assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max()), kind
+        if nlp.groups[kind].m:
+            assert_jacobian_matches_finite_differences(lambda y, k=kind: _dense(nlp, k, y), x, kind)
 
 
 def test_gauss_newton_hessian_is_twice_the_cost_jacobian_product(throw_setup):
@@ -132,16 +138,9 @@ def test_push_terms_match_finite_differences(push_path, kind: str):
     x = layout.x0 + 0.03 * np.random.default_rng(5).standard_normal(layout.n)
     terms = [t for t in push_path.terms if t.name == kind]
     assert terms
-    h = 1e-6
+    tol = 1e-4 if kind == "touch" else 1e-6  # coal's witness points converge to 1e-8
     for term in terms:
-        values, J = _term_dense(term, layout, x)
-        fd = np.empty_like(J)
-        for i in range(layout.n):
-            e = np.zeros(layout.n)
-            e[i] = h
-            fd[:, i] = (_term_dense(term, layout, x + e)[0] - _term_dense(term, layout, x - e)[0]) / (2 * h)
-        tol = 1e-4 if kind == "touch" else 1e-6  # coal's witness points converge to 1e-8
-        assert np.abs(J - fd).max() <= tol * max(1.0, np.abs(fd).max()), term
+        assert_jacobian_matches_finite_differences(lambda y, t=term: _term_dense(t, layout, y), x, term, tol)
 
 
 def test_collision_broad_phase_is_a_lower_bound_with_an_exact_jacobian(push_path):
@@ -154,15 +153,9 @@ def test_collision_broad_phase_is_a_lower_bound_with_an_exact_jacobian(push_path
     exact = term.values(PathKinematics(layout, x))  # margin − d with the default broad phase
     term.broad = -np.inf  # every row from the bounding spheres
     try:
-        spheres, J = _term_dense(term, layout, x)
+        spheres, _ = _term_dense(term, layout, x)
         assert np.all(spheres >= exact - 1e-9)  # the sphere gap never exceeds the distance: conservative
-        h = 1e-6
-        fd = np.empty_like(J)
-        for i in range(layout.n):
-            e = np.zeros(layout.n)
-            e[i] = h
-            fd[:, i] = (_term_dense(term, layout, x + e)[0] - _term_dense(term, layout, x - e)[0]) / (2 * h)
-        assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max())
+        assert_jacobian_matches_finite_differences(lambda y: _term_dense(term, layout, y), x, term)
     finally:
         term.broad = 0.05
         term._plans.clear()
@@ -190,15 +183,8 @@ def test_midpoint_collisions_match_finite_differences_across_switches(push_path,
     x = layout.x0 + 0.002 * np.random.default_rng(11).standard_normal(layout.n)
     term.broad = broad
     try:
-        values, J = _term_dense(term, layout, x)
-        h = 1e-6
-        fd = np.empty_like(J)
-        for i in range(layout.n):
-            e = np.zeros(layout.n)
-            e[i] = h
-            fd[:, i] = (_term_dense(term, layout, x + e)[0] - _term_dense(term, layout, x - e)[0]) / (2 * h)
         tol = 1e-6 if broad < 0 else 1e-4  # coal's witness points converge to 1e-6 here
-        assert np.abs(J - fd).max() <= tol * max(1.0, np.abs(fd).max())
+        assert_jacobian_matches_finite_differences(lambda y: _term_dense(term, layout, y), x, term, tol)
     finally:
         term.broad = 0.05
         term._plans.clear()
@@ -246,15 +232,8 @@ def test_impulse_rows_match_finite_differences():
     x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
     term.touch.evaluate(PathKinematics(layout, x))  # the witness point the direction rows start from
     assert np.linalg.norm(term.touch.last_points[term.s]) > 0
-    h = 1e-6
     for checked in (term, sign):
-        values, J = _term_dense(checked, layout, x)
-        fd = np.empty_like(J)
-        for i in range(layout.n):
-            e = np.zeros(layout.n)
-            e[i] = h
-            fd[:, i] = (_term_dense(checked, layout, x + e)[0] - _term_dense(checked, layout, x - e)[0]) / (2 * h)
-        assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max()), checked
+        assert_jacobian_matches_finite_differences(lambda y, t=checked: _term_dense(t, layout, y), x, checked)
 
 
 def test_intended_contacts_cover_the_support_but_not_its_other_objects():
@@ -309,14 +288,7 @@ def test_attach_quality_is_an_exact_cost_on_the_offset_across_the_contact_face()
     assert term.frames == ("endA", "baseB") and term.kind == "sos"
     nlp = problem.nlp
     x = problem.layout.x0 + 0.05 * np.random.default_rng(5).standard_normal(nlp.n)
-    values, J = _dense(nlp, "sos", x)
-    h = 1e-6
-    fd = np.empty_like(J)
-    for i in range(nlp.n):
-        e = np.zeros(nlp.n)
-        e[i] = h
-        fd[:, i] = (_dense(nlp, "sos", x + e)[0] - _dense(nlp, "sos", x - e)[0]) / (2 * h)
-    assert np.abs(J - fd).max() <= 1e-6 * max(1.0, np.abs(fd).max())
+    assert_jacobian_matches_finite_differences(lambda y: _dense(nlp, "sos", y), x, "overlap")
 
 
 def test_attach_joins_the_regions_face_to_face_and_the_domain_sets_the_weight():

@@ -134,6 +134,26 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
     return out
 
 
+def _moving_pairs(world: World, model) -> list:
+    """The collision pairs of a mode tree of which at least one shape moves."""
+    return [(a, b) for a, b in world.pairs_for(model)
+            if not (model.link_of[a.index] == model.n_links and model.link_of[b.index] == model.n_links)]
+
+
+def _sphere_gaps(pairs: list, R: np.ndarray, P: np.ndarray, spheres: dict) -> np.ndarray:
+    """(S, K) gaps between the K pairs' bounding spheres at the S poses R (S, F, 3, 3), P (S, F, 3): a
+    lower bound of each distance. `spheres` caches (centre, radius) per shape index."""
+    for shape in {sh.index: sh for pair in pairs for sh in pair}.values():
+        if shape.index not in spheres:
+            spheres[shape.index] = bounding_sphere(shape.geometry)
+    ia, ib = np.array([a.index for a, _ in pairs]), np.array([b.index for _, b in pairs])
+    ca, ra = np.array([spheres[i][0] for i in ia]), np.array([spheres[i][1] for i in ia])
+    cb, rb = np.array([spheres[i][0] for i in ib]), np.array([spheres[i][1] for i in ib])
+    wa = P[:, ia] + np.einsum("spij,pj->spi", R[:, ia], ca)
+    wb = P[:, ib] + np.einsum("spij,pj->spi", R[:, ib], cb)
+    return np.linalg.norm(wb - wa, axis=-1) - ra - rb
+
+
 def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[frozenset]], x: np.ndarray,
                       prune: float | None, keep: frozenset = frozenset()) -> dict[tuple[str, str], list[int]]:
     """Collision pairs to watch and the slices to watch them at: not intended there, and (with `prune`)
@@ -144,23 +164,12 @@ def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[froz
     queries: dict[tuple[str, str], DistanceQuery] = {}
     spheres: dict[int, tuple[np.ndarray, float]] = {}
     for j, tree in enumerate(layout.trees):
-        model = tree.model
-        pairs = [(a, b) for a, b in world.pairs_for(model)
-                 if not (model.link_of[a.index] == model.n_links and model.link_of[b.index] == model.n_links)]
+        pairs = _moving_pairs(world, tree.model)
         if not pairs:
             continue  # only shapes that do not move in this tree
         kin = pk.kins[j]
         R, P = kin.rot, kin.pos  # (S_j, F, 3, 3), (S_j, F, 3)
-        gap = np.full((len(R), len(pairs)), -np.inf)
-        if prune is not None:  # bounding spheres first: a lower bound of every pair's distance
-            for shape in {sh.index: sh for pair in pairs for sh in pair}.values():
-                spheres.setdefault(shape.index, bounding_sphere(shape.geometry))
-            ia, ib = np.array([a.index for a, _ in pairs]), np.array([b.index for _, b in pairs])
-            ca, ra = (np.array([spheres[i][0] for i in ia]), np.array([spheres[i][1] for i in ia]))
-            cb, rb = (np.array([spheres[i][0] for i in ib]), np.array([spheres[i][1] for i in ib]))
-            wa = P[:, ia] + np.einsum("spij,pj->spi", R[:, ia], ca)
-            wb = P[:, ib] + np.einsum("spij,pj->spi", R[:, ib], cb)
-            gap = np.linalg.norm(wb - wa, axis=-1) - ra - rb
+        gap = np.full((len(R), len(pairs)), -np.inf) if prune is None else _sphere_gaps(pairs, R, P, spheres)
         for r, s in enumerate(range(tree.first, tree.last + 1)):
             for p, (a, b) in enumerate(pairs):
                 key = (a.frame, b.frame)
@@ -296,20 +305,17 @@ def _midpoints_in_collision(world: World, layout: Layout, intended: dict[int, se
         model = layout.trees[j].model
         kin = forward(model, np.array([q for _, q in items]))
         R, P = kin.rot, kin.pos
-        pairs = [(a, b) for a, b in world.pairs_for(model)
-                 if not (model.link_of[a.index] == model.n_links and model.link_of[b.index] == model.n_links)]
-        for shape in {sh.index: sh for pair in pairs for sh in pair}.values():
-            spheres.setdefault(shape.index, bounding_sphere(shape.geometry))
+        pairs = _moving_pairs(world, model)
+        if not pairs:
+            continue
+        gap = _sphere_gaps(pairs, R, P, spheres)
         for r, (s, _) in enumerate(items):
             both = intended[max(s, 0)] & intended[s + 1]
-            for a, b in pairs:
+            for p, (a, b) in enumerate(pairs):
                 key = (a.frame, b.frame)
-                if key in out or frozenset(key) in both:
+                if key in out or frozenset(key) in both or gap[r, p] > 0.01:
                     continue
                 Ra, pa, Rb, pb = R[r, a.index], P[r, a.index], R[r, b.index], P[r, b.index]
-                (ca, ra), (cb, rb) = spheres[a.index], spheres[b.index]
-                if np.linalg.norm(pb + Rb @ cb - pa - Ra @ ca) - ra - rb > 0.01:
-                    continue
                 query = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
                 if query(Ra, pa, Rb, pb).distance < 0.0:
                     out[key] = max(s, 0)

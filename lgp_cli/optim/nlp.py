@@ -198,7 +198,7 @@ class NLP:
         return keys
 
     # -- reporting -----------------------------------------------------------------------
-    def violations(self, x: np.ndarray, top: int = 12) -> tuple[float, float, list[Violation]]:
+    def violations(self, x: np.ndarray, top: int = 5) -> tuple[float, float, list[Violation]]:
         ev = self.evaluate(x)
         found: list[Violation] = []
         worst = {}
