@@ -236,6 +236,41 @@ def test_impulse_rows_match_finite_differences():
         assert_jacobian_matches_finite_differences(lambda y, t=checked: _term_dense(t, layout, y), x, checked)
 
 
+@pytest.mark.parametrize("level", ["pose", "sequence"])
+def test_hit_direction_rows_match_finite_differences(level: str):
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.features import HitDirection
+
+    world, steps = world_and_steps("problem-04.g", HIT_SLIDE)
+    entries = build_skeleton([s.geometry for s in steps])
+    problem = build_problem(world, entries, [s.decision.rule for s in steps], level, Settings(collisions="off"))
+    layout = problem.layout
+    terms = [t for t in problem.terms if isinstance(t, HitDirection)]
+    assert sorted(t.kind for t in terms) == ["eq", "ineq"]
+    x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
+    terms[0].touch.evaluate(PathKinematics(layout, x))
+    for term in terms:
+        assert_jacobian_matches_finite_differences(lambda y, t=term: _term_dense(t, layout, y), x, term)
+
+
+def test_a_pair_watched_at_some_slices_is_missed_at_the_others():
+    """A pair is watched at the slices where the start guess brought it close; coming close at
+    another slice counts as missed (and is watched in a re-solve), not as covered."""
+    from lgp_cli.optim.build import HARD_MARGIN, _intended, _pairs_for_slices, collisions_missed
+
+    world, steps = world_and_steps("problem-01.g", PUSH)
+    entries = build_skeleton([s.geometry for s in steps])
+    settings = Settings(steps=2, collisions="hard")
+    problem = build_problem(world, entries, [s.decision.rule for s in steps], "path", settings)
+    x = problem.layout.x0
+    intended = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
+    near = _pairs_for_slices(world, problem.layout, intended, x, HARD_MARGIN * 0.5)
+    pair, slices = next((p, s) for p, s in near.items() if len(s) >= 2)
+    assert set(slices) <= problem.watched[pair]
+    problem.watched[pair] = frozenset(slices[:1])
+    assert collisions_missed(world, problem, x, settings, "path")[pair] == slices[1]
+
+
 def test_intended_contacts_cover_the_support_but_not_its_other_objects():
     """Pushing the ball along table1 lets ball and table touch, never ball and the paper lying on the
     same table (a sibling on the world's link), and a pushed or held ball is watched against it."""

@@ -14,6 +14,7 @@ from lgp_cli.lang.domain import load_domain
 from lgp_cli.lang.scene import load_scene
 from lgp_cli.logic.problem import make_problem
 from lgp_cli.optim.build import Settings
+from lgp_cli.optim.result import LevelResult
 from lgp_cli.search.mbts import Search, SearchOptions
 
 
@@ -56,6 +57,28 @@ def test_an_infeasible_decision_is_learned_and_pruned_elsewhere():
     search._expand_node(stick)
     assert "(grasp baxterR redBall)" not in {c.decision for c in stick.children}
     assert "(grasp baxterR stickTip)" not in {c.decision for c in stick.children}  # the hook is held
+
+
+def test_a_failure_of_a_rule_that_reads_no_learned_facts_stays_in_its_subtree():
+    """place3 has no (INFEASIBLE place3 ...)! precondition and no block marker: its failure after a
+    hit must not rule out the place3 after a throw."""
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    assert problem.logic.learns("grasp") and not problem.logic.learns("place3")
+    search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
+
+    def child(node, decision):
+        search._expand_node(node)
+        return next(c for c in node.children if c.decision == decision)
+
+    hit = child(child(search.root, "(grasp baxterR stick)"), "(hit stick blueBall)")
+    land_after_hit = child(hit, "(place3 blueBall bucket)")
+    throw = child(child(search.root, "(grasp baxterL blueBall)"), "(throw baxterL blueBall)")
+    land_after_throw = child(throw, "(place3 blueBall bucket)")
+    failed = LevelResult("pose", False, "constraints remain violated", 0.0, 0.1, 0.0, 10, 0.1, 1e-3)
+    search._label_infeasible(land_after_hit, failed)
+    assert land_after_hit.infeasible and not land_after_throw.infeasible
+    assert search.stats.learned == 0
 
 
 def _golden_search(tmp_path: Path, problem: str, accepted: set[tuple[str, ...]]) -> None:

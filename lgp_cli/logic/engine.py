@@ -461,6 +461,13 @@ class Logic:
     def is_quit(self, state: State) -> bool:
         return self.quit_atom in state.facts
 
+    def learns(self, rule_name: str) -> bool:
+        """Whether decision rule `rule_name` reads a learned failure: a precondition
+        (INFEASIBLE rule_name ...)!, as grasp's does. Only then can a failure of one of its decisions
+        rule it out elsewhere; the domain's block(...) markers say where the lesson ends."""
+        return any(lit.negated and lit.terms[:2] == ("INFEASIBLE", rule_name)
+                   for r in self.domain.decisions if r.name == rule_name for lit in r.pre)
+
     def decisions(self, state: State) -> list[tuple[_CRule, tuple[int, ...]]]:
         index = state.index()
         return [(cr, b) for cr in self.decision_rules for b in self.groundings(cr, state.facts, state.values, index)]

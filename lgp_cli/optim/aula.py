@@ -31,9 +31,9 @@ class AulaOptions:
     max_step: float = 0.2  # [rad, m] largest step (infinity norm), as the reference uses
     step_tolerance: float = 1e-3  # [rad, m] an inner loop ends below this step; λ is updated then
     max_seconds: float = 30.0
-    stall_mu: float = 1e4  # once the penalty is this large, ...
-    stall_ratio: float = 0.7  # ... an outer step that shrinks the violation by less than this factor,
-    stall_rounds: int = 2  # this many times in a row, ends the solve: the constraints cannot be met
+    stall_mu: float = 1e6  # once the penalty is this large, ...
+    stall_ratio: float = 0.7  # ... outer steps that leave the violation above this factor of its best,
+    stall_rounds: int = 6  # this many in a row, end the solve: the constraints cannot be met
 
 
 @dataclass
@@ -94,7 +94,7 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
     steps = 0
     damping = 1e-2
     max_eq = max_ineq = np.inf
-    stalled, last = 0, np.inf
+    stalled, best = 0, np.inf
     for _ in range(options.outer):
         damping = min(damping, 1e2)  # a new λ and μ: forget how hard the last problem was
         for _ in range(options.inner):
@@ -135,10 +135,10 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
         if time.perf_counter() - start > options.max_seconds:
             break
         violation = max(max_eq, max_ineq)
-        stalled = stalled + 1 if mu >= options.stall_mu and violation > options.stall_ratio * last else 0
+        stalled = stalled + 1 if mu >= options.stall_mu and violation > options.stall_ratio * best else 0
         if stalled >= options.stall_rounds:
             break
-        last = violation
+        best = min(best, violation)
         lam_h = lam_h + 2 * mu * h
         lam_g = np.maximum(0.0, lam_g + 2 * mu * g)
         mu = min(mu * options.mu_growth, options.mu_max)

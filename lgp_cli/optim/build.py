@@ -26,6 +26,7 @@ from .features import (
     Distance,
     Flight,
     Homing,
+    HitDirection,
     Impulse,
     ImpulseSign,
     Inside,
@@ -75,7 +76,7 @@ class Problem:
     layout: Layout
     terms: list[Term]
     nlp: NLP
-    watched: frozenset = frozenset()  # collision pairs the NLP constrains
+    watched: dict = field(default_factory=dict)  # collision pair -> the slices where the NLP constrains it
     entries: list = field(default_factory=list)
     world: World | None = field(default=None, repr=False)  # keeps the coal geometries the terms query alive
 
@@ -126,7 +127,9 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
         if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:
             first = max(grid.slice_of(e.start), 0)
             last = grid.T - 1 if e.end == OPEN else max(grid.slice_of(e.end), first)
-            for s in range(max(first - 1, 0), min(last + 1, grid.T - 1) + 1):
+            if e.symbol not in ("touch", "impulse"):  # a strike touches at its slice only, as `lgp verify` has it
+                first, last = max(first - 1, 0), min(last + 1, grid.T - 1)
+            for s in range(first, last + 1):
                 allowed[s].append(tuple(_contact_frames(world, layout, s, f) for f in e.frames))
     out: dict[int, set[frozenset]] = {}
     for s, groups in allowed.items():
@@ -255,11 +258,14 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
             terms.append(OnSurface("onSurface", "eq", e.frames, slices, height=world.resting_height(t, b)))
     if grid.order == 2:
         terms.extend(_physics(world, entries, grid, modes, touches, settings))
+    else:
+        terms.extend(_hit_directions(entries, grid, modes, touches))
     terms.extend(no_jumps)
     collision_terms = _collisions(world, layout, modes, entries, grid, settings, level, keep_pairs)
     terms.extend(collision_terms)
     problem = Problem(grid, modes, layout, terms, NLP(layout, terms), world=world)
-    problem.watched = frozenset(pair for t in collision_terms for pair in t.pairs)
+    problem.watched = {pair: frozenset(slices) for t in collision_terms if isinstance(t, Collisions)
+                       for pair, slices in zip(t.pairs, t.pair_slices)}
     problem.entries = entries
     return problem
 
@@ -271,13 +277,17 @@ def hard_collisions(settings: Settings, level: str) -> bool:
 
 def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: Settings,
                       level: str) -> dict[tuple[str, str], int]:
-    """Pairs closer than half the hard margin somewhere in solution x that the problem did not watch,
-    with the first slice where that happens."""
+    """Pairs closer than half the hard margin at a slice of solution x where the problem did not
+    watch them (or penetrating between slices), with the first slice where that happens."""
     if not hard_collisions(settings, level):
         return {}
     intended = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
     near = _pairs_for_slices(world, problem.layout, intended, x, HARD_MARGIN * 0.5)
-    missed = {pair: slices[0] for pair, slices in near.items() if pair not in problem.watched}
+    missed = {}
+    for pair, slices in near.items():
+        unwatched = [s for s in slices if s not in problem.watched.get(pair, ())]
+        if unwatched:
+            missed[pair] = unwatched[0]
     for pair, s in _midpoints_in_collision(world, problem.layout, intended, x).items():
         missed.setdefault(pair, s)
     return missed
@@ -372,6 +382,25 @@ def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: 
         out.append(Flight("flight" if seg.kind == "dynamic" else "sliding", "eq", (seg.frame,), rows,
                           times=grid.times, planar=seg.kind == "dynamicOn", friction=settings.friction,
                           gravity=gravity))
+    return out
+
+
+def _hit_directions(entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePlan, touches: dict) -> list[Term]:
+    """At levels without velocities, a struck object's next keyframe lies in the direction it was hit,
+    so that the path level's impulse finds a contact it can push through."""
+    out: list[Term] = []
+    for e in entries:
+        s = grid.slice_of(e.start)
+        if e.symbol != "impulse" or s < 0:
+            continue
+        seg = modes.segment_at(e.frames[1], s)
+        if seg is None or seg.kind not in DYNAMIC_KINDS:
+            continue
+        end = min(seg.end + 1, grid.T - 1)
+        if end > s:
+            touch = touches.get((*e.frames, s))
+            out.extend(HitDirection(f"hit direction{suffix}", kind, e.frames, (s,), s=s, e=end, touch=touch)
+                       for kind, suffix in (("eq", ""), ("ineq", " sign")))
     return out
 
 

@@ -370,18 +370,13 @@ class Impulse(Term):
     def hit(self, pk: PathKinematics) -> tuple[dict[int, float], np.ndarray, np.ndarray, np.ndarray]:
         """The shared pieces: coefficients of p(s−1), p(s), p(s+1) in Δv, Δv_B (3,), the unit
         direction u (3,) and du/dx (3, n_s) at slice s."""
-        a, b = self.frames
+        b = self.frames[1]
         s = self.s
         h1 = self.times[s] - (self.times[s - 1] if s >= 1 else 0.0)
         h2 = self.times[s + 1] - self.times[s]
         coef = {s + 1: 1.0 / h2, s: -1.0 / h2 - 1.0 / h1, s - 1: 1.0 / h1}
         dvb = sum(c * pk.pos(b, k) for k, c in coef.items())
-        local = self.touch.last_points.get(s) if self.touch is not None else None
-        w = pk.pos(a, s) + pk.rot(a, s) @ (np.zeros(3) if local is None else local)
-        r = pk.pos(b, s) - w
-        length = max(float(np.linalg.norm(r)), 1e-9)
-        u = r / length
-        du = (np.eye(3) - np.outer(u, u)) @ (pk.jpos(b, s) - pk.jpoint(a, s, w)) / length
+        u, du = _hit_direction(pk, self.frames, s, self.touch)
         return coef, dvb, u, du
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
@@ -399,6 +394,53 @@ class Impulse(Term):
         # d(u × Δv_B) = −[Δv_B]× du
         blocks.append((3, pk.columns(self.s), -self.scale * _skew(dvb) @ du))
         return self.scale * values, blocks
+
+
+def _hit_direction(pk: PathKinematics, frames: tuple[str, ...], s: int,
+                   touch: Distance | None) -> tuple[np.ndarray, np.ndarray]:
+    """u = (p_B − w)/|p_B − w| (3,) from A's witness point w of the touch at slice s (a point fixed on
+    A) to B's origin, and du/dx (3, n_s)."""
+    a, b = frames
+    local = touch.last_points.get(s) if touch is not None else None
+    w = pk.pos(a, s) + pk.rot(a, s) @ (np.zeros(3) if local is None else local)
+    r = pk.pos(b, s) - w
+    length = max(float(np.linalg.norm(r)), 1e-9)
+    u = r / length
+    return u, (np.eye(3) - np.outer(u, u)) @ (pk.jpos(b, s) - pk.jpoint(a, s, w)) / length
+
+
+@dataclass(repr=False)
+class HitDirection(Term):
+    """Where the keyframe levels have no velocities: a resting B struck by A at slice s leaves along
+    the contact direction u, so its horizontal displacement d = p_B(e) − p_B(s) to slice e (where its
+    flight or slide ends) points along u's horizontal part. With n = d_xy/|d_xy|, kind "eq" is the row
+    u_x n_y − u_y n_x = 0 and kind "ineq" the row `lean` − u_xy · n <= 0, which also keeps the blow
+    from coming from above or below (a vertical u would meet the first row trivially). Exact for free
+    flight and for sliding under Coulomb friction, neither of which turns a body sideways."""
+
+    s: int = 0
+    e: int = 0
+    touch: Distance | None = None
+    lean: float = 0.7  # least horizontal part of u along the travel direction (cos 45°)
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        b = self.frames[1]
+        u, du = _hit_direction(pk, self.frames, self.s, self.touch)
+        d = (pk.pos(b, self.e) - pk.pos(b, self.s))[:2]
+        length = max(float(np.linalg.norm(d)), 1e-3)
+        n = d / length
+        dn_dd = (np.eye(2) - np.outer(n, n)) / length  # dn = dn_dd · dd
+        if self.kind == "eq":
+            value = u[0] * n[1] - u[1] * n[0]
+            du_row, dn_row = np.array([n[1], -n[0]]), np.array([-u[1], u[0]])
+        else:
+            value = self.lean - (u[0] * n[0] + u[1] * n[1])
+            du_row, dn_row = -n, -u[:2]
+        dd_row = dn_row @ dn_dd
+        blocks = [(0, pk.columns(self.s), self.scale * (du_row @ du[:2] - dd_row @ pk.jpos(b, self.s)[:2])[None])]
+        if pk.jpos(b, self.e) is not None:
+            blocks.append((0, pk.columns(self.e), self.scale * (dd_row @ pk.jpos(b, self.e)[:2])[None]))
+        return self.scale * np.array([value]), blocks
 
 
 @dataclass(repr=False)

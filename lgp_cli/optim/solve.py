@@ -186,7 +186,7 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
             if not missed:
                 break
-            keep = keep | frozenset(missed) | problem.watched
+            keep = keep | frozenset(missed) | frozenset(problem.watched)
             seconds, iterations = result.seconds, result.iterations
             problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
             x, result, multipliers = solve_nlp(problem.nlp, level, x, budget(), warm=multipliers)

@@ -120,16 +120,18 @@ class Search:
         return self.cache.get((node.skeleton(), levels[-2])) if len(levels) > 1 else None
 
     def _label_infeasible(self, node: Node, result: LevelResult) -> None:
-        """Rule out node's subtree; after a pose failure also learn (INFEASIBLE decision) where its
-        object last moved. A sequence or path failure belongs to the whole skeleton (and may be the
-        optimizer's), so it teaches nothing about the decision elsewhere."""
+        """Rule out node's subtree; after a pose failure of a decision whose rule reads learned
+        failures (`Logic.learns`) also learn (INFEASIBLE decision) where its object last moved. A
+        sequence or path failure belongs to the whole skeleton (and may be the optimizer's), and a
+        rule without that precondition (place3 after a throw or a hit) has no marker saying where the
+        lesson ends, so those teach nothing about the decision elsewhere."""
         reason = f"{result.level}: " + (str(result.violations[0]) if result.violations else result.status)
         for n in node.subtree():
             if not n.infeasible:
                 n.infeasible, n.why = True, reason
-        if result.level != "pose":
-            return
         decision = node.step.decision
+        if result.level != "pose" or not self.logic.learns(decision.rule):
+            return
         fact = ("INFEASIBLE", decision.rule, *decision.args)
         branch = node.parent
         while branch is not None and branch.parent is not None and not self._blocks(branch.state, fact):
