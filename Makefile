@@ -29,6 +29,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/symbolic.py
 	$(BIN)/python benchmarks/optimize.py
 	$(BIN)/python benchmarks/search.py
+	$(BIN)/python benchmarks/creation.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

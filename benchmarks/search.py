@@ -8,40 +8,18 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import os
 import statistics
-import subprocess
-import sys
-import tempfile
 import time
-from pathlib import Path
-
 from machine import describe
-
-ROOT = Path(__file__).resolve().parent.parent
-LGP = [sys.executable, "-m", "lgp_cli.cli"]
+from runs import ROOT, search_run
 
 
 def one_run(problem: str, budget: float, depth: int) -> tuple[float | None, int]:
     """(seconds to the first solution that `lgp verify` accepts or None, number of solutions)."""
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "out"
-        scene = ROOT / "scenes" / "tool_use" / f"problem-{problem}.g"
-        subprocess.run([*LGP, "solve", str(scene), str(ROOT / "domains" / "tool_use.g"), "--quiet",
-                        "--time-limit", str(budget), "--solutions", "100", "--max-depth", str(depth), "-o", str(out)],
-                       capture_output=True, text=True, cwd=ROOT)
-        summary_path = out / "summary.json"
-        if not summary_path.exists():
-            return None, 0
-        solutions = json.loads(summary_path.read_text())["solutions"]
-        first = None
-        for sol in solutions:
-            verified = subprocess.run([*LGP, "verify", str(out / sol["folder"] / "plan.json")], capture_output=True,
-                                      cwd=ROOT).returncode == 0
-            if verified and (first is None or sol["found_after"] < first):
-                first = sol["found_after"]
-        return first, len(solutions)
+    run = search_run(ROOT / "scenes" / "tool_use" / f"problem-{problem}.g", ROOT / "domains" / "tool_use.g",
+                     budget, depth)
+    return run.first, run.solutions
 
 
 def main() -> None:

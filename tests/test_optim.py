@@ -161,9 +161,23 @@ def test_collision_broad_phase_is_a_lower_bound_with_an_exact_jacobian(push_path
         term._plans.clear()
 
 
-def test_values_alone_agree_with_the_full_evaluation(push_path):
-    nlp = push_path.nlp
-    x = push_path.layout.x0 + 0.01
+@pytest.fixture(scope="module")
+def attach_pose():
+    scene = load_scene(SCENES / "creation" / "two-sticks.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    steps = follow(problem.logic, problem.start, parse_decisions(
+        "(grasp baxterL shaftA) (attach endA baseB baxterL) (push shaftB redBall table1) (grasp baxterR redBall)"))
+    return build_problem(World(scene), build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                         "pose", Settings())
+
+
+@pytest.mark.parametrize("which", ["push_path", "attach_pose"])
+def test_values_alone_agree_with_the_full_evaluation(request, which: str):
+    problem = request.getfixturevalue(which)
+    assert {"no jump", "touch"} <= {t.name for t in problem.terms}
+    assert which != "attach_pose" or "overlap" in {t.name for t in problem.terms}
+    nlp = problem.nlp
+    x = problem.layout.x0 + 0.01
     full = nlp.evaluate(x)
     nlp._cached_x = None
     alone = nlp.values(x + 0.0)

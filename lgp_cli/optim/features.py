@@ -263,6 +263,12 @@ class NoJump(Term):
 
     s: int = 0
 
+    def values(self, pk: PathKinematics) -> np.ndarray:
+        (f,) = self.frames
+        old, _ = pk.before_switch(self.s)
+        dr, _ = rotation_error(old.rotation(f)[0], pk.rot(f, self.s))
+        return self.scale * np.concatenate((pk.pos(f, self.s) - old.position(f)[0], dr))
+
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         (f,) = self.frames
         s = self.s
@@ -340,13 +346,21 @@ class Overlap(Term):
     half: np.ndarray = field(default_factory=lambda: np.ones(3))  # A's box half-sizes [m]
     s: int = 0
 
+    def _normal(self, pk: PathKinematics) -> tuple[np.ndarray, np.ndarray]:
+        """d = p_B − p_A and the face normal n."""
+        a, b = self.frames
+        R = pk.rot(a, self.s)
+        d = pk.pos(b, self.s) - pk.pos(a, self.s)
+        return d, R[:, int(np.argmax(np.abs(R.T @ d) / self.half))]
+
+    def values(self, pk: PathKinematics) -> np.ndarray:
+        d, n = self._normal(pk)
+        return self.scale * (d - n * (n @ d))
+
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         a, b = self.frames
         s = self.s
-        R = pk.rot(a, s)
-        d = pk.pos(b, s) - pk.pos(a, s)
-        k = int(np.argmax(np.abs(R.T @ d) / self.half))
-        n = R[:, k]
+        d, n = self._normal(pk)
         value = d - n * (n @ d)
         Jw = pk.jang(a, s)
         J = ((np.eye(3) - np.outer(n, n)) @ (pk.jpos(b, s) - pk.jpos(a, s))

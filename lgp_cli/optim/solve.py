@@ -140,9 +140,11 @@ def _on_robot(world: World, frame: str) -> bool:
 def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
                       geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str] = LEVELS,
                       settings: Settings | None = None, options: SolverOptions | None = None,
-                      earlier: Plan | None = None) -> Plan:
+                      earlier: Plan | None = None, prefix: Plan | None = None) -> Plan:
     """Optimize the skeleton whose decision k added the literals geometry[k-1], level by level.
-    Levels that `earlier` (the same skeleton, same settings) already solved are taken from it."""
+    Levels that `earlier` (the same skeleton, same settings) already solved are taken from it. The
+    first level starts from `prefix`'s solution of that level, if given: a plan of the first
+    decisions of this skeleton, so that one more decision continues where they ended."""
     settings = settings or Settings()
     options = options or SolverOptions()
     entries: list[SkeletonEntry] = build_skeleton(geometry)
@@ -150,6 +152,11 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
     plan = Plan(scene_path, domain_path, tuple(actions),
                 tuple((e.symbol, e.frames, e.start, e.end) for e in entries), settings=settings.as_dict())
     prev: tuple[Problem, np.ndarray] | None = None
+    k = len(prefix.actions) if prefix is not None else 0
+    if prefix is not None and 0 < k < len(actions) and tuple(actions[:k]) == prefix.actions \
+            and levels[0] in prefix.solutions:
+        grid, modes, layout = build_layout_for(world, build_skeleton(geometry[:k]), names[:k], levels[0], settings)
+        prev = (_Variables(layout, modes, grid), prefix.solutions[levels[0]])
     start = time.perf_counter()
     for level in levels:
         t0 = time.perf_counter()

@@ -27,6 +27,7 @@ from .tree import Node
 
 EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
 TASKS_PER_WORKER = 4  # bounds submitted ahead per worker process
+PREFIX_WORTH = 3  # a failed goal's prefix gets its own pose bound if it has this many undecided goals below
 
 
 @dataclass(frozen=True)
@@ -88,8 +89,8 @@ class Search:
         self.learned: list[tuple[Node, tuple[str, ...]]] = []  # (branch node, INFEASIBLE fact terms)
         self.solutions: list[Solution] = []
         self._expand: deque[Node] = deque([self.root])
-        self._pose: deque[Node] = deque()
-        self._queued_pose: set[int] = set()
+        self._pose: deque[Node] = deque()  # goal nodes whose skeleton awaits its pose bounds
+        self._goal_failed: dict[int, LevelResult] = {}  # goal id -> its own failed pose bound
         self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
         self._path: list = []  # (attempt, sequence cost, id, node)
@@ -105,7 +106,7 @@ class Search:
             steps = [n.step for n in node.path()]
             plan = optimize_skeleton(self.world, self.scene_path, self.domain_path, [str(s.decision) for s in steps],
                                      [s.geometry for s in steps], levels=levels, settings=self.options.settings,
-                                     options=solver, earlier=self._earlier(node, levels))
+                                     options=solver, earlier=self._earlier(node, levels), prefix=self._prefix(node, levels))
         return plan
 
     def _solver_for(self, node: Node, levels: tuple[str, ...]) -> SolverOptions:
@@ -118,6 +119,14 @@ class Search:
     def _earlier(self, node: Node, levels: tuple[str, ...]) -> Plan | None:
         """The cached plan of the level below, whose solutions the new bound continues from."""
         return self.cache.get((node.skeleton(), levels[-2])) if len(levels) > 1 else None
+
+    def _prefix(self, node: Node, levels: tuple[str, ...]) -> Plan | None:
+        """For a pose bound, the parent's feasible pose plan: the new keyframe starts where the
+        earlier ones ended (a tool attached at the last keyframe stays attached in the start guess)."""
+        if levels != ("pose",) or node.parent is None or node.parent.parent is None:
+            return None
+        plan = self.cache.get((node.parent.skeleton(), "pose"))
+        return plan if plan is not None and plan.feasible else None
 
     def _label_infeasible(self, node: Node, result: LevelResult) -> None:
         """Rule out node's subtree; after a pose failure of a decision whose rule reads learned
@@ -178,18 +187,15 @@ class Search:
             node.children.append(child)
             self.stats.nodes += 1
             if child.terminal:
-                for n in child.path():
-                    if "pose" not in n.results and n.id not in self._queued_pose:
-                        self._pose.append(n)
-                        self._queued_pose.add(n.id)
+                self._pose.append(child)
             elif child.depth < self.options.max_depth:
                 self._expand.append(child)
 
     # -- the loop ------------------------------------------------------------------------
     def _next_task(self, allow_path: bool = True) -> tuple[Node, tuple[str, ...]] | None:
         """The next bound to compute: the cheapest sequence candidate (cheap, and its cost ranks the
-        path candidates), then the cheapest path candidate not yet tried, then pose bounds root-first
-        along goal skeletons, and last path candidates that ran out of time before. Nodes already
+        path candidates), then the cheapest path candidate not yet tried, then pose bounds of goal
+        skeletons (`_pose_target`), and last path candidates that ran out of time before. Nodes already
         being computed wait. Path bounds only when `allow_path` (they take longest: half the workers
         at most, so the others keep exploring)."""
         seq, path = ("pose", "sequence"), ("pose", "sequence", "path")
@@ -197,13 +203,30 @@ class Search:
         if task is not None:
             return task
         for node in list(self._pose):
-            if node.infeasible or "pose" in node.results:
+            if node.infeasible or ("pose" in node.results and node.id not in self._goal_failed):
                 self._pose.remove(node)
                 continue
-            target = next(n for n in node.path() if "pose" not in n.results)
-            if target.id not in self._busy:
+            target = self._pose_target(node)
+            if target is None:  # decided: if its prefixes all hold, the failure is its last decision's
+                self._pose.remove(node)
+                result = self._goal_failed.pop(node.id)
+                if all("pose" in n.results for n in node.path()):
+                    self._label_infeasible(node, result)
+                else:
+                    node.infeasible, node.why = True, f"pose: {result.violations[0] if result.violations else ''}"
+            elif target.id not in self._busy:
                 return target, ("pose",)
         return self._pop(self._path, path) if allow_path else None
+
+    def _pose_target(self, goal: Node) -> Node | None:
+        """The next pose bound for a goal skeleton: the whole skeleton first (its solution shows every
+        prefix feasible, and a prefix alone can end in a local minimum that the later keyframes steer
+        clear of); after it failed, its prefixes root-first, to find the decision that fails, as long
+        as a prefix's failure would rule out enough other goals to pay for its bound."""
+        if "pose" not in goal.results:
+            return goal
+        return next((n for n in goal.path()[:-1] if "pose" not in n.results
+                     and _open_goals(n, PREFIX_WORTH) >= PREFIX_WORTH), None)
 
     def _pop(self, queue: list, levels: tuple[str, ...], first_try: bool = False
              ) -> tuple[Node, tuple[str, ...]] | None:
@@ -245,10 +268,14 @@ class Search:
             del self.cache[(node.skeleton(), level)]
             node.results.pop(level, None)
             heapq.heappush(self._path, (self._attempts[node.id], plan.levels[-2].cost, node.id, node))
+        elif not ok and level == "pose" and node.terminal and self._pose_target(node) is not None:
+            self._goal_failed[node.id] = result  # ruled out once its prefixes are decided (_next_task)
         elif not ok:
             self._label_infeasible(node, result)
         elif level == "pose":
             if node.terminal:
+                for n in node.path()[:-1]:  # the goal's solution restricted to a prefix solves it
+                    n.results.setdefault(level, replace(result, status=f"implied by goal node {node.id}"))
                 heapq.heappush(self._seq, (result.cost, node.id, node))
         elif level == "sequence":
             heapq.heappush(self._path, (0, result.cost, node.id, node))
@@ -293,7 +320,8 @@ class Search:
                         inflight.append((node, levels, cached or self._bound(node, levels, solver)))
                     else:
                         inflight.append((node, levels, pool.submit(_worker_bound, node.skeleton(), levels,
-                                                                   self._earlier(node, levels), solver)))
+                                                                   self._earlier(node, levels), solver,
+                                                                   self._prefix(node, levels))))
                 if inflight:  # results are applied in submission order: deterministic per worker count
                     node, levels, outcome = inflight.popleft()
                     plan = outcome if isinstance(outcome, Plan) else outcome.result()
@@ -316,6 +344,18 @@ class Search:
         return min((s.plan.cost for s in self.solutions), default=None)
 
 
+def _open_goals(node: Node, enough: int) -> int:
+    """Goal nodes below `node` not yet ruled out or bounded, counted up to `enough`."""
+    count, stack = 0, [node]
+    while stack and count < enough:
+        n = stack.pop()
+        if n.infeasible:
+            continue
+        count += n.terminal and "pose" not in n.results
+        stack.extend(n.children)
+    return count
+
+
 # -- worker processes: each loads the problem once (a per-process context set by the initializer) ----
 _WORKER: dict = {}
 
@@ -333,11 +373,11 @@ def _worker_start(scene_path: str, domain_path: str, options: SearchOptions) -> 
 
 
 def _worker_bound(skeleton: tuple[str, ...], levels: tuple[str, ...], earlier: Plan | None,
-                  solver: SolverOptions) -> Plan:
+                  solver: SolverOptions, prefix: Plan | None = None) -> Plan:
     from ..logic.walk import follow, parse_decisions
 
     problem, options = _WORKER["problem"], _WORKER["options"]
     steps = follow(problem.logic, problem.start, parse_decisions(" ".join(skeleton)))
     return optimize_skeleton(_WORKER["world"], _WORKER["scene"], _WORKER["domain"], [str(s.decision) for s in steps],
                              [s.geometry for s in steps], levels=levels, settings=options.settings,
-                             options=solver, earlier=earlier)
+                             options=solver, earlier=earlier, prefix=prefix)

@@ -1,0 +1,42 @@
+"""One `lgp solve` search in a subprocess, its solutions checked with `lgp verify`: what the search
+benchmarks repeat and take medians of."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+LGP = [sys.executable, "-m", "lgp_cli.cli"]
+
+
+@dataclass(frozen=True)
+class Run:
+    first: float | None  # [s] from the search's start to the first solution `lgp verify` accepts
+    solutions: int  # solutions reported within the budget
+    rejected: int  # of those, how many `lgp verify` rejects
+    skeleton: str  # of the first verified solution ("" if none)
+
+
+def search_run(scene: Path, domain: Path, budget: float, depth: int) -> Run:
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out"
+        subprocess.run([*LGP, "solve", str(scene), str(domain), "--quiet", "--time-limit", str(budget),
+                        "--solutions", "100", "--max-depth", str(depth), "-o", str(out)],
+                       capture_output=True, text=True, cwd=ROOT)
+        summary_path = out / "summary.json"
+        if not summary_path.exists():
+            return Run(None, 0, 0, "")
+        solutions = json.loads(summary_path.read_text())["solutions"]
+        first, skeleton, rejected = None, "", 0
+        for sol in solutions:
+            verified = subprocess.run([*LGP, "verify", str(out / sol["folder"] / "plan.json")], capture_output=True,
+                                      cwd=ROOT).returncode == 0
+            rejected += not verified
+            if verified and (first is None or sol["found_after"] < first):
+                first, skeleton = sol["found_after"], " ".join(sol["skeleton"])
+        return Run(first, len(solutions), rejected, skeleton)
