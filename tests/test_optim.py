@@ -250,6 +250,23 @@ def test_impulse_rows_match_finite_differences():
         assert_jacobian_matches_finite_differences(lambda y, t=checked: _term_dense(t, layout, y), x, checked)
 
 
+def test_a_bound_tolerance_loosens_the_keyframe_levels_only(throw_setup):
+    """The search's pose and sequence bounds hold up to `bound_tolerance`; the path level keeps the
+    tolerance. One inner step (a zero time limit) leaves a violation v between the two."""
+    from lgp_cli.optim.nlp import solve_nlp
+
+    world, steps = throw_setup
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "pose", Settings())
+    _, once, _ = solve_nlp(problem.nlp, "pose", problem.layout.x0, SolverOptions(max_seconds=0.0))
+    v = max(once.max_eq, once.max_ineq)
+    assert v > 0
+    options = SolverOptions(tolerance=v / 2, bound_tolerance=2 * v, max_seconds=0.0)
+    results = {level: solve_nlp(problem.nlp, level, problem.layout.x0, options)[1] for level in ("pose", "path")}
+    assert results["pose"].feasible and results["pose"].tolerance == 2 * v
+    assert not results["path"].feasible and results["path"].tolerance == v / 2
+
+
 @pytest.mark.parametrize("level", ["pose", "sequence"])
 def test_hit_direction_rows_match_finite_differences(level: str):
     from lgp_cli.optim.evaluation import PathKinematics

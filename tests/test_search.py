@@ -65,6 +65,8 @@ def test_a_failure_of_a_rule_that_reads_no_learned_facts_stays_in_its_subtree():
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
     assert problem.logic.learns("grasp") and not problem.logic.learns("place3")
+    creation = make_problem(scene, load_domain(DOMAINS / "tool_creation.g")).logic
+    assert creation.learns("push") and not problem.logic.learns("push")  # attach and break end it
     search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
 
     def child(node, decision):

@@ -462,11 +462,14 @@ class Logic:
         return self.quit_atom in state.facts
 
     def learns(self, rule_name: str) -> bool:
-        """Whether decision rule `rule_name` reads a learned failure: a precondition
-        (INFEASIBLE rule_name ...)!, as grasp's does. Only then can a failure of one of its decisions
-        rule it out elsewhere; the domain's block(...) markers say where the lesson ends."""
-        return any(lit.negated and lit.terms[:2] == ("INFEASIBLE", rule_name)
-                   for r in self.domain.decisions if r.name == rule_name for lit in r.pre)
+        """Whether the domain lets a failure of one of `rule_name`'s decisions rule it out elsewhere:
+        the rule reads (INFEASIBLE rule_name ...)! as a precondition (as grasp does), or some rule
+        marks where such a lesson ends with block(INFEASIBLE rule_name ...) (as attach does for
+        push). A rule with neither (place3) has no say where its failure stops applying."""
+        reads = any(lit.negated and lit.terms[:2] == ("INFEASIBLE", rule_name)
+                    for r in self.domain.decisions if r.name == rule_name for lit in r.pre)
+        return reads or any(lit.tag == "block" and lit.terms[:2] == ("INFEASIBLE", rule_name)
+                            for r in self.domain.decisions for lit in r.eff)
 
     def decisions(self, state: State) -> list[tuple[_CRule, tuple[int, ...]]]:
         index = state.index()

@@ -244,6 +244,8 @@ class SolverOptions:
     verbose: bool = False
     dampings: tuple[float, ...] = (1.0,)  # Levenberg–Marquardt damping of the IPOPT polish's Hessian
     polish: bool = False  # refine a feasible augmented-Lagrangian solution with IPOPT (costs ~1 % less, takes longer)
+    bound_tolerance: float | None = None  # if set, the pose and sequence levels are feasible up to this
+    # violation (the search's bounds, which only prune and seed the path level); the path level keeps `tolerance`
 
 
 def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
@@ -256,14 +258,14 @@ def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
     first = solve_aula(nlp, x0, AulaOptions(tolerance=options.tolerance * 0.1, max_seconds=options.max_seconds),
                        warm)
     max_eq, max_ineq, worst = nlp.violations(first.x)
-    feasible = max_eq <= options.tolerance and max_ineq <= options.tolerance
+    accept = options.bound_tolerance if options.bound_tolerance and level != "path" else options.tolerance
+    feasible = max_eq <= accept and max_ineq <= accept
     timed_out = first.timed_out and not feasible
     status = "augmented Lagrangian: " + ("converged" if feasible else
                                          f"time limit ({options.max_seconds:.3g} s)" if timed_out else
                                          "constraints remain violated")
     best = (first.x, LevelResult(level, feasible, status, nlp.objective(first.x), max_eq, max_ineq,
-                                 first.iterations, first.seconds, options.tolerance, nlp.n, tuple(worst),
-                                 timed_out))
+                                 first.iterations, first.seconds, accept, nlp.n, tuple(worst), timed_out))
     if feasible and options.polish:
         nlp.damping = options.dampings[0]
         x, polished = _solve_once(nlp, level, first.x, options)

@@ -27,6 +27,8 @@ from .tree import Node
 
 EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
 TASKS_PER_WORKER = 4  # bounds submitted ahead per worker process
+BOUND_TOLERANCE = 10  # pose and sequence bounds hold up to this many times the tolerance (a local solve
+# that stalls a millimetre short is no proof); a solution is still judged at the tolerance, at the path level
 PREFIX_WORTH = 3  # a failed goal's prefix gets its own pose bound if it has this many undecided goals below
 
 
@@ -111,6 +113,7 @@ class Search:
 
     def _solver_for(self, node: Node, levels: tuple[str, ...]) -> SolverOptions:
         solver = self.options.solver
+        solver = replace(solver, bound_tolerance=solver.bound_tolerance or BOUND_TOLERANCE * solver.tolerance)
         if levels[-1] != "path":
             return solver
         budget = min(self.options.path_budget * 3 ** self._attempts.get(node.id, 0), solver.max_seconds)
@@ -129,11 +132,11 @@ class Search:
         return plan if plan is not None and plan.feasible else None
 
     def _label_infeasible(self, node: Node, result: LevelResult) -> None:
-        """Rule out node's subtree; after a pose failure of a decision whose rule reads learned
-        failures (`Logic.learns`) also learn (INFEASIBLE decision) where its object last moved. A
+        """Rule out node's subtree; after a pose failure of a decision the domain lets the search
+        learn from (`Logic.learns`) also learn (INFEASIBLE decision) where its object last moved. A
         sequence or path failure belongs to the whole skeleton (and may be the optimizer's), and a
-        rule without that precondition (place3 after a throw or a hit) has no marker saying where the
-        lesson ends, so those teach nothing about the decision elsewhere."""
+        rule the domain says nothing about (place3 after a throw or a hit: no precondition reads the
+        fact, no marker ends it) teaches nothing about the decision elsewhere."""
         reason = f"{result.level}: " + (str(result.violations[0]) if result.violations else result.status)
         for n in node.subtree():
             if not n.infeasible:
