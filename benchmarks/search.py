@@ -11,15 +11,10 @@ import csv
 import os
 import statistics
 import time
+from collections import Counter
+
 from machine import describe
 from runs import ROOT, search_run
-
-
-def one_run(problem: str, budget: float, depth: int) -> tuple[float | None, int]:
-    """(seconds to the first solution that `lgp verify` accepts or None, number of solutions)."""
-    run = search_run(ROOT / "scenes" / "tool_use" / f"problem-{problem}.g", ROOT / "domains" / "tool_use.g",
-                     budget, depth)
-    return run.first, run.solutions
 
 
 def main() -> None:
@@ -32,18 +27,24 @@ def main() -> None:
     args = parser.parse_args()
     print(f"machine: {describe()}; budget {args.budget:g} s, max depth {args.depth}, {args.runs} runs, "
           f"{os.cpu_count()} workers\n")
-    print("| problem | median s to first verified solution | median solutions in budget | runs solved |")
-    print("|---|---|---|---|")
+    print("| problem | median s to first verified solution | median solutions in budget | runs solved | "
+          "skeleton found (most often) |")
+    print("|---|---|---|---|---|")
     rows = []
     for problem in args.problems.split(","):
         start = time.perf_counter()
-        results = [one_run(problem, args.budget, args.depth) for _ in range(args.runs)]
-        firsts = [f for f, _ in results if f is not None]
+        runs = [search_run(ROOT / "scenes" / "tool_use" / f"problem-{problem}.g", ROOT / "domains" / "tool_use.g",
+                           args.budget, args.depth) for _ in range(args.runs)]
+        firsts = [r.first for r in runs if r.first is not None]
         median_first = f"{statistics.median(firsts):.1f}" if firsts else "-"
-        median_count = statistics.median(n for _, n in results)
-        print(f"| {problem} | {median_first} | {median_count:g} | {len(firsts)}/{args.runs} |")
+        median_count = statistics.median(r.solutions for r in runs)
+        skeletons = Counter(r.skeleton for r in runs if r.skeleton)
+        skeleton = skeletons.most_common(1)[0][0] if skeletons else "-"
+        print(f"| {problem} | {median_first} | {median_count:g} | {len(firsts)}/{args.runs} | `{skeleton}` |",
+              flush=True)
         rows.append({"problem": problem, "median_first_s": median_first, "median_solutions": median_count,
-                     "solved_runs": len(firsts), "runs": args.runs, "wall_s": time.perf_counter() - start})
+                     "solved_runs": len(firsts), "runs": args.runs, "skeleton": skeleton,
+                     "wall_s": round(time.perf_counter() - start, 1)})
     if args.csv:
         with open(args.csv, "w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=list(rows[0]))

@@ -302,6 +302,24 @@ def test_a_pair_watched_at_some_slices_is_missed_at_the_others():
     assert collisions_missed(world, problem, x, settings, "path")[pair] == slices[1]
 
 
+def test_a_contact_is_not_intended_the_slice_before_it_begins():
+    """What arrives must not cut in first (as `lgp verify` has it): the hook's tip and the ball are
+    watched the slice before the push touches, and the stick and its table the slice before the
+    grasp; at the grasp's own slice the stick still lies on the table (lift-off)."""
+    from lgp_cli.optim.build import _intended, build_layout_for
+
+    world, steps = world_and_steps("problem-01.g", PUSH)
+    entries = build_skeleton([s.geometry for s in steps])
+    grid, modes, layout = build_layout_for(world, entries, [s.decision.rule for s in steps], "path", Settings())
+    intended = _intended(world, layout, modes, entries, grid)
+    grasp, push = grid.keyframes[0], grid.keyframes[1]
+    tip_ball = frozenset(("stickTip", "redBall"))
+    assert tip_ball in intended[push] and tip_ball not in intended[push - 1]
+    fingers = {f for pair in intended[grasp] for f in pair if frozenset((f, "stick")) in intended[grasp]}
+    assert fingers and not any(frozenset((f, "stick")) in intended[grasp - 1] for f in fingers - {"table1"})
+    assert frozenset(("table1", "stick")) in intended[grasp]  # lift-off: it has not moved yet
+
+
 def test_intended_contacts_cover_the_support_but_not_its_other_objects():
     """Pushing the ball along table1 lets ball and table touch, never ball and the paper lying on the
     same table (a sibling on the world's link), and a pushed or held ball is watched against it."""

@@ -25,8 +25,8 @@ from .features import (
     ControlCost,
     Distance,
     Flight,
-    Homing,
     HitDirection,
+    Homing,
     Impulse,
     ImpulseSign,
     Inside,
@@ -111,24 +111,23 @@ def _contact_frames(world: World, layout: Layout, s: int, frame: str) -> set[str
 
 
 def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry],
-              grid: TimeGrid) -> dict[int, set[frozenset]]:
-    """Per slice, the pairs of frame groups that may touch: a mode's two sides, a touch at its slice."""
+              grid: TimeGrid, lift_off: bool = True) -> dict[int, set[frozenset]]:
+    """Per slice, the pairs of frame groups that may touch: a mode's two sides, a touch at its slice.
+    With `lift_off`, a contact also holds at the slice after its span (an object leaving its parent
+    has not moved yet at the switch); never at the slice before (what arrives must not cut in)."""
     allowed: dict[int, list[tuple[set[str], set[str]]]] = {s: [] for s in range(grid.T)}
+    after = 2 if lift_off else 1
     for seg in modes.segments:
         if seg.parent is None:
             continue
-        for s in range(seg.start, seg.end + 1):
-            allowed[s].append((_contact_frames(world, layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
-        # lift-off and touch-down: an object leaving its parent (or arriving on it) is still (or
-        # already) in contact in the slice next to the switch
-        for s in (*range(seg.end + 1, min(seg.end + 2, grid.T)), *range(max(seg.start - 1, 0), seg.start)):
+        for s in range(seg.start, min(seg.end + after, grid.T)):
             allowed[s].append((_contact_frames(world, layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
     for e in entries:
         if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:
             first = max(grid.slice_of(e.start), 0)
             last = grid.T - 1 if e.end == OPEN else max(grid.slice_of(e.end), first)
-            if e.symbol not in ("touch", "impulse"):  # a strike touches at its slice only, as `lgp verify` has it
-                first, last = max(first - 1, 0), min(last + 1, grid.T - 1)
+            if lift_off and e.symbol not in ("touch", "impulse"):  # a strike touches at its slice only
+                last = min(last + 1, grid.T - 1)
             for s in range(first, last + 1):
                 allowed[s].append(tuple(_contact_frames(world, layout, s, f) for f in e.frames))
     out: dict[int, set[frozenset]] = {}
@@ -288,18 +287,20 @@ def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: S
         unwatched = [s for s in slices if s not in problem.watched.get(pair, ())]
         if unwatched:
             missed[pair] = unwatched[0]
-    for pair, s in _midpoints_in_collision(world, problem.layout, intended, x).items():
+    spans = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid, lift_off=False)
+    for pair, s in _midpoints_in_collision(world, problem.layout, spans, x).items():
         missed.setdefault(pair, s)
     return missed
 
 
-def _midpoints_in_collision(world: World, layout: Layout, intended: dict[int, set[frozenset]],
+def _midpoints_in_collision(world: World, layout: Layout, spans: dict[int, set[frozenset]],
                             x: np.ndarray) -> dict[tuple[str, str], int]:
     """Pairs that penetrate (d < 0) halfway between two slices, with the first such slice s (the
     midpoint of s and s + 1; s = −1 is the start configuration). The midpoint is the configuration
     `MidpointCollisions` constrains (`Layout.midpoint_columns`): robot joints averaged, held objects
-    riding on the hand, free-flying ones halfway. A pair is left out where it is an intended contact
-    at both slices or where both of its shapes are fixed to the world in that tree."""
+    riding on the hand, free-flying ones halfway. A pair is left out where either slice is in the span
+    of one of its intended contacts (`spans`: `_intended` without lift-off; as `lgp verify` has it) or
+    where both of its shapes are fixed to the world in that tree."""
     from ..kin.fk import forward
 
     T = layout.grid.T
@@ -320,10 +321,10 @@ def _midpoints_in_collision(world: World, layout: Layout, intended: dict[int, se
             continue
         gap = _sphere_gaps(pairs, R, P, spheres)
         for r, (s, _) in enumerate(items):
-            both = intended[max(s, 0)] & intended[s + 1]
+            either = spans[max(s, 0)] | spans[s + 1]
             for p, (a, b) in enumerate(pairs):
                 key = (a.frame, b.frame)
-                if key in out or frozenset(key) in both or gap[r, p] > 0.01:
+                if key in out or frozenset(key) in either or gap[r, p] > 0.01:
                     continue
                 Ra, pa, Rb, pb = R[r, a.index], P[r, a.index], R[r, b.index], P[r, b.index]
                 query = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
@@ -412,6 +413,7 @@ def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[Ske
     if mode == "off":
         return []
     intended = _intended(world, layout, modes, entries, grid)
+    spans = _intended(world, layout, modes, entries, grid, lift_off=False)
     watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE, keep)
     if not watch:
         return []
@@ -428,8 +430,13 @@ def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[Ske
     if mode == "hard":
         terms: list[Term] = [Collisions("collision", "ineq", (), slices, pairs=pairs, pair_slices=pair_slices,
                                         queries=queries, spheres=spheres, margin=HARD_MARGIN, broad=BROAD_PHASE)]
-        # between slices: a pair watched at slice s is watched halfway to s − 1 and to s + 1
-        intervals = [sorted({m for s in ss for m in (s - 1, s) if m <= grid.T - 2}) for ss in pair_slices]
+        # between slices: a pair watched at slice s is watched halfway to s − 1 and to s + 1, unless
+        # either end is in the span of one of its intended contacts (as `lgp verify` has it)
+        def between(pair: tuple[str, str], m: int) -> bool:
+            return m <= grid.T - 2 and not any(frozenset(pair) in spans[k] for k in (max(m, 0), m + 1))
+
+        intervals = [sorted({m for s in ss for m in (s - 1, s) if between(pair, m)})
+                     for pair, ss in zip(pairs, pair_slices)]
         keep_p = [p for p, iv in enumerate(intervals) if iv]
         if keep_p and grid.T > 1:
             mid_slices = tuple(max(m, 0) for p in keep_p for m in intervals[p])

@@ -108,7 +108,8 @@ class Search:
             steps = [n.step for n in node.path()]
             plan = optimize_skeleton(self.world, self.scene_path, self.domain_path, [str(s.decision) for s in steps],
                                      [s.geometry for s in steps], levels=levels, settings=self.options.settings,
-                                     options=solver, earlier=self._earlier(node, levels), prefix=self._prefix(node, levels))
+                                     options=solver, earlier=self._earlier(node, levels),
+                                     prefix=self._prefix(node, levels))
         return plan
 
     def _solver_for(self, node: Node, levels: tuple[str, ...]) -> SolverOptions:
