@@ -97,6 +97,17 @@ def _golden_search(tmp_path: Path, problem: str, accepted: set[tuple[str, ...]])
     assert checked.exit_code == 0, checked.output
     tree = json.loads((out / "tree.json").read_text())
     assert len(tree["nodes"]) == summary["stats"]["nodes"]
+    # goal skeletons' pose bounds come first: the solution's prefixes hold by implication
+    solution_prefixes = {tuple(first["skeleton"][:k]) for k in range(1, len(first["skeleton"]))}
+    by_id = {n["id"]: n for n in tree["nodes"]}
+
+    def skeleton(n):
+        return () if n["parent"] is None else skeleton(by_id[n["parent"]]) + (n["decision"],)
+
+    implied = {skeleton(n) for n in tree["nodes"]
+               if n["bounds"].get("pose", {}).get("status", "").startswith("implied by goal node")}
+    assert solution_prefixes <= implied | {skeleton(n) for n in tree["nodes"] if n["bounds"].get("pose")}
+    assert implied
 
 
 def test_problem_05_search_finds_a_verified_plan_into_the_bucket(tmp_path: Path):

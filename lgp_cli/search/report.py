@@ -21,7 +21,8 @@ def _node_record(node: Node) -> dict:
         "infeasible": node.infeasible,
         "why": node.why or None,
         "bounds": {lv: {"feasible": r.feasible, "cost": r.cost if r.cost == r.cost and abs(r.cost) != float("inf")
-                        else None, "max_eq": r.max_eq, "max_ineq": r.max_ineq, "seconds": r.seconds}
+                        else None, "max_eq": r.max_eq, "max_ineq": r.max_ineq, "seconds": r.seconds,
+                        "status": r.status}
                    for lv, r in node.results.items()},
     }
 
