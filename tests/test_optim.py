@@ -337,6 +337,20 @@ def test_intended_contacts_cover_the_support_but_not_its_other_objects():
     assert any({"paper", "redBall"} == set(pair) for pair in watched)
 
 
+def test_a_pose_bound_continues_from_its_prefix(throw_setup):
+    """One more decision starts where the prefix's keyframes ended: with the prefix's solution the
+    throw's pose level needs no more steps than from the home configuration, and still holds."""
+    world, steps = throw_setup
+    actions, geometry = [str(s.decision) for s in steps], [s.geometry for s in steps]
+    prefix = optimize_skeleton(world, "p05", "tool_use", actions[:2], geometry[:2], levels=("pose",))
+    assert prefix.feasible
+    cold = optimize_skeleton(world, "p05", "tool_use", actions, geometry, levels=("pose",))
+    warm = optimize_skeleton(world, "p05", "tool_use", actions, geometry, levels=("pose",), prefix=prefix)
+    assert warm.feasible and warm.levels[0].iterations <= cold.levels[0].iterations
+    q_prefix = prefix.trajectory.joints[1:3]  # the prefix's two keyframes, warm-started and re-solved
+    assert np.allclose(warm.trajectory.joints[1:3], q_prefix, atol=1e-3)  # from home they differ by ~3e-2
+
+
 def test_a_re_solve_continues_from_the_multipliers_by_row_name(throw_setup):
     """Rows keep their names when collision rows are added, so multipliers carry over to the same rows."""
     from lgp_cli.optim.nlp import Multipliers
