@@ -9,14 +9,11 @@ and without them (domains/tool_use.g); medians over repeated runs, a Markdown ta
 from __future__ import annotations
 
 import argparse
-import csv
 import os
-import statistics
 import time
-from collections import Counter
 
 from machine import describe
-from runs import ROOT, search_run
+from runs import ROOT, search_run, summary, write_csv
 
 
 def main() -> None:
@@ -41,26 +38,14 @@ def main() -> None:
     for scene in scenes:
         for domain in args.domains.split(","):
             start = time.perf_counter()
-            runs = [search_run(scene, ROOT / "domains" / f"{domain}.g", args.budget, args.depth)
-                    for _ in range(args.runs)]
-            firsts = [r.first for r in runs if r.first is not None]
-            median_first = f"{statistics.median(firsts):.1f}" if firsts else "-"
-            median_count = statistics.median(r.solutions for r in runs)
-            skeletons = Counter(r.skeleton for r in runs if r.skeleton)
-            skeleton = skeletons.most_common(1)[0][0] if skeletons else "-"
-            rejected = sum(r.rejected for r in runs)
             name = f"{scene.parent.name}/{scene.stem}"
-            print(f"| {name} | {domain} | {median_first} | {median_count:g} | {len(firsts)}/{args.runs} | "
-                  f"{rejected} | `{skeleton}` |", flush=True)
-            rows.append({"scene": name, "domain": domain, "median_first_s": median_first,
-                         "median_solutions": median_count, "solved_runs": len(firsts), "runs": args.runs,
-                         "rejected": rejected, "skeleton": skeleton, "wall_s": round(time.perf_counter() - start, 1)})
-    if args.csv and rows:
-        with open(args.csv, "w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-            writer.writeheader()
-            writer.writerows(rows)
-
+            row = {"scene": name, "domain": domain,
+                   **summary([search_run(scene, ROOT / "domains" / f"{domain}.g", args.budget, args.depth)
+                              for _ in range(args.runs)])}
+            print(f"| {name} | {domain} | {row['median_first_s']} | {row['median_solutions']:g} | "
+                  f"{row['solved_runs']}/{args.runs} | {row['rejected']} | `{row['skeleton']}` |", flush=True)
+            rows.append({**row, "wall_s": round(time.perf_counter() - start, 1)})
+    write_csv(args.csv, rows)
 
 if __name__ == "__main__":
     main()

@@ -3,10 +3,13 @@ benchmarks repeat and take medians of."""
 
 from __future__ import annotations
 
+import csv
 import json
+import statistics
 import subprocess
 import sys
 import tempfile
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,3 +43,22 @@ def search_run(scene: Path, domain: Path, budget: float, depth: int) -> Run:
             if verified and (first is None or sol["found_after"] < first):
                 first, skeleton = sol["found_after"], " ".join(sol["skeleton"])
         return Run(first, len(solutions), rejected, skeleton)
+
+
+def summary(runs: list[Run]) -> dict:
+    """Medians over repeated runs: s to the first verified solution ("-" if none), solutions, how many
+    runs solved it, solutions `lgp verify` rejected, and the skeleton found most often."""
+    firsts = [r.first for r in runs if r.first is not None]
+    skeletons = Counter(r.skeleton for r in runs if r.skeleton)
+    return {"median_first_s": f"{statistics.median(firsts):.1f}" if firsts else "-",
+            "median_solutions": statistics.median(r.solutions for r in runs), "solved_runs": len(firsts),
+            "runs": len(runs), "rejected": sum(r.rejected for r in runs),
+            "skeleton": skeletons.most_common(1)[0][0] if skeletons else "-"}
+
+
+def write_csv(path: str | None, rows: list[dict]) -> None:
+    if path and rows:
+        with open(path, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)

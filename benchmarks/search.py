@@ -7,14 +7,11 @@ solutions within a time budget, medians over repeated runs; a Markdown table and
 from __future__ import annotations
 
 import argparse
-import csv
 import os
-import statistics
 import time
-from collections import Counter
 
 from machine import describe
-from runs import ROOT, search_run
+from runs import ROOT, search_run, summary, write_csv
 
 
 def main() -> None:
@@ -33,24 +30,13 @@ def main() -> None:
     rows = []
     for problem in args.problems.split(","):
         start = time.perf_counter()
-        runs = [search_run(ROOT / "scenes" / "tool_use" / f"problem-{problem}.g", ROOT / "domains" / "tool_use.g",
-                           args.budget, args.depth) for _ in range(args.runs)]
-        firsts = [r.first for r in runs if r.first is not None]
-        median_first = f"{statistics.median(firsts):.1f}" if firsts else "-"
-        median_count = statistics.median(r.solutions for r in runs)
-        skeletons = Counter(r.skeleton for r in runs if r.skeleton)
-        skeleton = skeletons.most_common(1)[0][0] if skeletons else "-"
-        print(f"| {problem} | {median_first} | {median_count:g} | {len(firsts)}/{args.runs} | `{skeleton}` |",
-              flush=True)
-        rows.append({"problem": problem, "median_first_s": median_first, "median_solutions": median_count,
-                     "solved_runs": len(firsts), "runs": args.runs, "skeleton": skeleton,
-                     "wall_s": round(time.perf_counter() - start, 1)})
-    if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-            writer.writeheader()
-            writer.writerows(rows)
-
+        row = {"problem": problem, **summary([search_run(ROOT / "scenes" / "tool_use" / f"problem-{problem}.g",
+                                                         ROOT / "domains" / "tool_use.g", args.budget, args.depth)
+                                              for _ in range(args.runs)])}
+        print(f"| {problem} | {row['median_first_s']} | {row['median_solutions']:g} | "
+              f"{row['solved_runs']}/{args.runs} | `{row['skeleton']}` |", flush=True)
+        rows.append({**row, "wall_s": round(time.perf_counter() - start, 1)})
+    write_csv(args.csv, rows)
 
 if __name__ == "__main__":
     main()

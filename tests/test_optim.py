@@ -294,7 +294,7 @@ def test_a_pair_watched_at_some_slices_is_missed_at_the_others():
     settings = Settings(steps=2, collisions="hard")
     problem = build_problem(world, entries, [s.decision.rule for s in steps], "path", settings)
     x = problem.layout.x0
-    intended = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
+    intended, _ = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
     near = _pairs_for_slices(world, problem.layout, intended, x, HARD_MARGIN * 0.5)
     pair, slices = next((p, s) for p, s in near.items() if len(s) >= 2)
     assert set(slices) <= problem.watched[pair]
@@ -311,7 +311,7 @@ def test_a_contact_is_not_intended_the_slice_before_it_begins():
     world, steps = world_and_steps("problem-01.g", PUSH)
     entries = build_skeleton([s.geometry for s in steps])
     grid, modes, layout = build_layout_for(world, entries, [s.decision.rule for s in steps], "path", Settings())
-    intended = _intended(world, layout, modes, entries, grid)
+    intended, _ = _intended(world, layout, modes, entries, grid)
     grasp, push = grid.keyframes[0], grid.keyframes[1]
     tip_ball = frozenset(("stickTip", "redBall"))
     assert tip_ball in intended[push] and tip_ball not in intended[push - 1]
@@ -329,7 +329,7 @@ def test_intended_contacts_cover_the_support_but_not_its_other_objects():
                                                    "(grasp baxterL redBall)")
     entries = build_skeleton([s.geometry for s in steps])
     grid, modes, layout = build_layout_for(world, entries, [s.decision.rule for s in steps], "path", Settings())
-    intended = _intended(world, layout, modes, entries, grid)
+    intended, _ = _intended(world, layout, modes, entries, grid)
     pushing = range(grid.keyframes[0] + 1, grid.keyframes[1])
     assert all(frozenset(("table1", "redBall")) in intended[s] for s in pushing)
     assert not any(frozenset(("paper", "redBall")) in intended[s] for s in range(grid.T))
@@ -415,7 +415,7 @@ def test_a_push_exempts_the_tools_tip_and_not_its_shaft():
                                                    "(grasp baxterL redBall)")
     entries = build_skeleton([s.geometry for s in steps])
     grid, modes, layout = build_layout_for(world, entries, [s.decision.rule for s in steps], "path", Settings())
-    intended = _intended(world, layout, modes, entries, grid)
+    intended, _ = _intended(world, layout, modes, entries, grid)
     pushing = range(grid.keyframes[1], grid.keyframes[2])
     assert all(frozenset(("stickTip", "redBall")) in intended[s] for s in pushing)
     assert not any(frozenset(("stick", "redBall")) in intended[s] for s in range(grid.T))

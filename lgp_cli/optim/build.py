@@ -111,29 +111,35 @@ def _contact_frames(world: World, layout: Layout, s: int, frame: str) -> set[str
 
 
 def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry],
-              grid: TimeGrid, lift_off: bool = True) -> dict[int, set[frozenset]]:
-    """Per slice, the pairs of frame groups that may touch: a mode's two sides, a touch at its slice.
-    With `lift_off`, a contact also holds at the slice after its span (an object leaving its parent
-    has not moved yet at the switch); never at the slice before (what arrives must not cut in)."""
-    allowed: dict[int, list[tuple[set[str], set[str]]]] = {s: [] for s in range(grid.T)}
-    after = 2 if lift_off else 1
+              grid: TimeGrid) -> tuple[dict[int, set[frozenset]], dict[int, set[frozenset]]]:
+    """Per slice, the pairs of frame groups that may touch (a mode's two sides, a touch at its
+    slice), and the same without lift-off (`spans`, which rule the midpoints between slices). A
+    contact also holds at the slice after its span (an object leaving its parent has not moved yet
+    at the switch), never at the slice before (what arrives must not cut in); a strike (touch,
+    impulse) only at its own slice."""
+    spans: dict[int, list[tuple[set[str], set[str]]]] = {s: [] for s in range(grid.T)}
+    lift: dict[int, list[tuple[set[str], set[str]]]] = {s: [] for s in range(grid.T)}
+
+    def add(first: int, last: int, lifts: bool, sides) -> None:
+        for s in range(first, min(last + (2 if lifts else 1), grid.T)):
+            (spans if s <= last else lift)[s].append(sides(s))
+
     for seg in modes.segments:
-        if seg.parent is None:
-            continue
-        for s in range(seg.start, min(seg.end + after, grid.T)):
-            allowed[s].append((_contact_frames(world, layout, s, seg.parent), _group_frames(layout, s, seg.frame)))
+        if seg.parent is not None:
+            add(seg.start, seg.end, True,
+                lambda s, g=seg: (_contact_frames(world, layout, s, g.parent), _group_frames(layout, s, g.frame)))
     for e in entries:
         if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:
             first = max(grid.slice_of(e.start), 0)
             last = grid.T - 1 if e.end == OPEN else max(grid.slice_of(e.end), first)
-            if lift_off and e.symbol not in ("touch", "impulse"):  # a strike touches at its slice only
-                last = min(last + 1, grid.T - 1)
-            for s in range(first, last + 1):
-                allowed[s].append(tuple(_contact_frames(world, layout, s, f) for f in e.frames))
-    out: dict[int, set[frozenset]] = {}
-    for s, groups in allowed.items():
-        out[s] = {frozenset((a, b)) for ga, gb in groups for a in ga for b in gb if a != b}
-    return out
+            add(first, last, e.symbol not in ("touch", "impulse"),
+                lambda s, f=e.frames: tuple(_contact_frames(world, layout, s, x) for x in f))
+
+    def pairs(groups: list) -> set[frozenset]:
+        return {frozenset((a, b)) for ga, gb in groups for a in ga for b in gb if a != b}
+
+    span_pairs = {s: pairs(groups) for s, groups in spans.items()}
+    return {s: span_pairs[s] | pairs(lift[s]) for s in range(grid.T)}, span_pairs
 
 
 def _moving_pairs(world: World, model) -> list:
@@ -280,14 +286,13 @@ def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: S
     watch them (or penetrating between slices), with the first slice where that happens."""
     if not hard_collisions(settings, level):
         return {}
-    intended = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
+    intended, spans = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
     near = _pairs_for_slices(world, problem.layout, intended, x, HARD_MARGIN * 0.5)
     missed = {}
     for pair, slices in near.items():
         unwatched = [s for s in slices if s not in problem.watched.get(pair, ())]
         if unwatched:
             missed[pair] = unwatched[0]
-    spans = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid, lift_off=False)
     for pair, s in _midpoints_in_collision(world, problem.layout, spans, x).items():
         missed.setdefault(pair, s)
     return missed
@@ -299,7 +304,7 @@ def _midpoints_in_collision(world: World, layout: Layout, spans: dict[int, set[f
     midpoint of s and s + 1; s = −1 is the start configuration). The midpoint is the configuration
     `MidpointCollisions` constrains (`Layout.midpoint_columns`): robot joints averaged, held objects
     riding on the hand, free-flying ones halfway. A pair is left out where either slice is in the span
-    of one of its intended contacts (`spans`: `_intended` without lift-off; as `lgp verify` has it) or
+    of one of its intended contacts (`spans` of `_intended`; as `lgp verify` has it) or
     where both of its shapes are fixed to the world in that tree."""
     from ..kin.fk import forward
 
@@ -412,8 +417,7 @@ def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[Ske
         mode = "hard" if level == "path" else "penalty" if level == "sequence" else "off"
     if mode == "off":
         return []
-    intended = _intended(world, layout, modes, entries, grid)
-    spans = _intended(world, layout, modes, entries, grid, lift_off=False)
+    intended, spans = _intended(world, layout, modes, entries, grid)
     watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE, keep)
     if not watch:
         return []

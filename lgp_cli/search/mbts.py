@@ -138,7 +138,7 @@ class Search:
         sequence or path failure belongs to the whole skeleton (and may be the optimizer's), and a
         rule the domain says nothing about (place3 after a throw or a hit: no precondition reads the
         fact, no marker ends it) teaches nothing about the decision elsewhere."""
-        reason = f"{result.level}: " + (str(result.violations[0]) if result.violations else result.status)
+        reason = _reason(result)
         for n in node.subtree():
             if not n.infeasible:
                 n.infeasible, n.why = True, reason
@@ -217,7 +217,7 @@ class Search:
                 if all("pose" in n.results for n in node.path()):
                     self._label_infeasible(node, result)
                 else:
-                    node.infeasible, node.why = True, f"pose: {result.violations[0] if result.violations else ''}"
+                    node.infeasible, node.why = True, _reason(result)
             elif target.id not in self._busy:
                 return target, ("pose",)
         return self._pop(self._path, path) if allow_path else None
@@ -346,6 +346,11 @@ class Search:
 
     def best_cost(self) -> float | None:
         return min((s.plan.cost for s in self.solutions), default=None)
+
+
+def _reason(result: LevelResult) -> str:
+    """Why a bound ruled a node out: its level and worst violation, e.g. 'pose: touch(...) at slice 2: 0.05'."""
+    return f"{result.level}: " + (str(result.violations[0]) if result.violations else result.status)
 
 
 def _open_goals(node: Node, enough: int) -> int:
