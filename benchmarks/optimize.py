@@ -48,7 +48,8 @@ def main() -> None:
         steps = follow(problem.logic, problem.start, parse_decisions(text))
         world = World(scene)
         runs = [optimize_skeleton(world, scene_path, "domains/tool_use.g", [str(s.decision) for s in steps],
-                                  [s.geometry for s in steps], settings=Settings(collisions=args.collisions))
+                                  [s.geometry for s in steps], settings=Settings(collisions=args.collisions),
+                                  build_up=True)
                 for _ in range(args.runs)]
         for i, level in enumerate(("pose", "sequence", "path")):
             results = [r.levels[i] for r in runs if len(r.levels) > i]

@@ -181,7 +181,9 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
     settings = Settings(steps=steps, collisions=collisions, friction=friction,
                         durations={**problem.domain.durations, **table},
                         overlap=weights.get("overlap", OVERLAP_WEIGHT))
-    options = SolverOptions(tolerance=tolerance, max_seconds=max_seconds, polish=polish)
+    # the keyframe levels only seed the path: a tolerance tighter than the default is the path's alone
+    options = SolverOptions(tolerance=tolerance, max_seconds=max_seconds, polish=polish,
+                            bound_tolerance=max(tolerance, SolverOptions.tolerance))
     target = Path(outdir) if outdir else Path("lgp-out") / Path(scene).stem
     if skeleton_text is None:
         import os
@@ -198,7 +200,8 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
         _fail(exc)
     levels = LEVELS[: LEVELS.index(level) + 1]
     plan = optimize_skeleton(world, scene, domain, [str(s.decision) for s in steps_taken],
-                             [s.geometry for s in steps_taken], levels=levels, settings=settings, options=options)
+                             [s.geometry for s in steps_taken], levels=levels, settings=settings, options=options,
+                             build_up=True)
     for result in plan.levels:
         click.echo(level_row(result))
         if not result.feasible:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
 from click.testing import CliRunner
 from conftest import DOMAINS, SCENES
 
@@ -57,9 +58,14 @@ def test_an_action_that_does_not_apply_is_bad_input(tmp_path: Path):
 
 
 PUSH = "(grasp baxterR stick) (push stickTip redBall table1) (grasp baxterL redBall)"
+HIT_SLIDE = "(grasp baxterR stick1) (hitSlide stick1 redBall table1) (grasp baxterL redBall)"
 
 
-def test_problem_01_push_is_feasible_verified_and_the_ball_ends_in_the_left_gripper(tmp_path: Path):
+@pytest.mark.parametrize("problem_file,skeleton", [("problem-01.g", PUSH), ("problem-04.g", HIT_SLIDE)])
+def test_the_ball_is_brought_feasibly_verified_into_the_left_gripper(tmp_path: Path, problem_file: str,
+                                                                     skeleton: str):
+    """Problem 01 pushed with the hook; problem 04 struck with the straight stick so that it slides
+    into reach."""
     import numpy as np
 
     from lgp_cli.kin.fk import forward
@@ -67,9 +73,9 @@ def test_problem_01_push_is_feasible_verified_and_the_ball_ends_in_the_left_grip
     from lgp_cli.kin.world import World
     from lgp_cli.lang.scene import load_scene
 
-    out = tmp_path / "p01"
-    scene_path = SCENES / "tool_use" / "problem-01.g"
-    solved = run("solve", scene_path, DOMAINS / "tool_use.g", "--skeleton", PUSH, "-o", out)
+    out = tmp_path / "plan"
+    scene_path = SCENES / "tool_use" / problem_file
+    solved = run("solve", scene_path, DOMAINS / "tool_use.g", "--skeleton", skeleton, "-o", out)
     assert solved.exit_code == 0, solved.output
     doc = json.loads((out / "plan.json").read_text())
     assert [lv["level"] for lv in doc["levels"]] == ["pose", "sequence", "path"]
@@ -87,3 +93,29 @@ def test_problem_01_push_is_feasible_verified_and_the_ball_ends_in_the_left_grip
     ball = np.asarray(traj["objects"]["redBall"][-1])
     inside = quat_to_matrix(ball[None, 3:])[0].T @ (gripper - ball[:3])  # in the ball's coordinates
     assert np.abs(inside).max() <= 0.02 + 1e-3  # the gripper point inside the 4 cm ball
+
+
+def test_a_hit_conserves_the_momentum_of_stick_and_ball_in_the_slice_arithmetic(tmp_path: Path):
+    """Problem 04's hitSlide at a tolerance of 1e-5: from the written slices, the horizontal momentum
+    of stick and ball (the table takes up the vertical part of the blow on the ball) is the same
+    before and after the hit to 1e-6 kg·m/s, and the ball leaves along the contact normal."""
+    import numpy as np
+
+    out = tmp_path / "hit"
+    solved = run("solve", SCENES / "tool_use" / "problem-04.g", DOMAINS / "tool_use.g", "--skeleton", HIT_SLIDE,
+                 "--tolerance", "1e-5", "-o", out)
+    assert solved.exit_code == 0, solved.output
+    traj = json.loads((out / "plan.json").read_text())["trajectory"]
+    (hit,) = [e for e in traj["events"] if e["symbol"] == "impulse"]
+    s, t = hit["slice"], np.asarray(traj["times"])
+
+    def velocity_change(frame: str) -> np.ndarray:
+        p = np.asarray(traj["objects"][frame])[:, :3]
+        return (p[s + 1] - p[s]) / (t[s + 1] - t[s]) - (p[s] - p[s - 1]) / (t[s] - t[s - 1])
+
+    stick, ball = velocity_change("stick1"), velocity_change("redBall")  # both 1 kg
+    assert np.linalg.norm(ball[:2]) > 0.1  # a real blow: the ball leaves at more than 10 cm/s
+    assert np.abs(stick[:2] + ball[:2]).max() <= 1e-6
+    assert abs(ball[2]) <= 1e-9  # it slides
+    checked = run("verify", out / "plan.json", "--tolerance", "1e-5")
+    assert checked.exit_code == 0, checked.output

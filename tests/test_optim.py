@@ -109,6 +109,7 @@ def test_a_thrown_ball_flies_on_a_parabola_with_real_gravity(throw_setup):
 
 
 PUSH = "(grasp baxterR stick) (push stickTip redBall table1) (grasp baxterL redBall)"
+HIT_SLIDE = "(grasp baxterR stick1) (hitSlide stick1 redBall table1) (grasp baxterL redBall)"
 
 
 @pytest.fixture(scope="module")
@@ -117,6 +118,43 @@ def push_path():
     entries = build_skeleton([s.geometry for s in steps])
     return build_problem(world, entries, [s.decision.rule for s in steps], "path",
                          Settings(steps=2, collisions="hard"))  # the problem keeps its World alive
+
+
+def test_a_finer_level_starts_where_the_coarser_one_holds_the_grasped_tool():
+    """The sequence level grasps at its slice 0 and so has no initial segment for the stick; the path
+    level has one. The start guess still pairs the grasp segments: at the grasp's time the stick is
+    where the sequence level put it (a mispairing left it at the default grasp, far from the hand)."""
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.solve import transfer
+
+    world, steps = world_and_steps("problem-01.g", PUSH)
+    entries, names = build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps]
+    sequence = build_problem(world, entries, names, "sequence", Settings(collisions="off"))
+    layout = sequence.layout
+    cols = layout.block_columns("stick", 0)
+    x = layout.x0.copy()
+    x[cols] += 0.05 * np.random.default_rng(5).standard_normal(len(cols))  # some other grasp of the stick
+    path = build_problem(world, entries, names, "path", Settings(collisions="off"),
+                         x_init=lambda lay, modes, grid: transfer(sequence, x, lay, modes, grid))
+    s = path.grid.keyframes[0]
+    assert path.modes.segment_at("stick", 0).kind == "initial"
+    assert sequence.modes.segment_at("stick", 0).kind != "initial"
+    before, after = PathKinematics(layout, x), PathKinematics(path.layout, path.layout.x0)
+    assert np.allclose(after.pos("stick", s), before.pos("stick", 0), atol=1e-9)
+    assert np.allclose(after.rot("stick", s), before.rot("stick", 0), atol=1e-9)
+
+
+def test_a_slide_stays_on_its_table_at_the_keyframes():
+    """Without velocities a struck ball could rise to the gripper at the next keyframe; it slides on
+    the table up to the slice where it is grasped, as the path level's sliding rows have it."""
+    from lgp_cli.optim.features import OnSurface
+
+    world, steps = world_and_steps("problem-04.g", HIT_SLIDE)
+    entries, names = build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps]
+    for level in ("pose", "sequence"):
+        problem = build_problem(world, entries, names, level, Settings(collisions="off"))
+        (term,) = [t for t in problem.terms if isinstance(t, OnSurface) and t.frames == ("table1", "redBall")]
+        assert set(term.slices) == {problem.grid.keyframes[2]}  # the grasp; the hit's slice has a NoJump
 
 
 def _term_dense(term, layout, x):
@@ -229,25 +267,70 @@ def test_midpoint_rows_are_the_pair_distance_at_the_averaged_configuration(push_
     assert row == term.rows
 
 
-HIT_SLIDE = "(grasp baxterR stick1) (hitSlide stick1 redBall table1) (grasp baxterL redBall)"
+HIT = "(grasp baxterR stick) (hit stick blueBall) (place3 blueBall bucket)"
 
 
-def test_impulse_rows_match_finite_differences():
-    from lgp_cli.optim.evaluation import PathKinematics
+@pytest.mark.parametrize("problem_file,skeleton,planar", [("problem-04.g", HIT_SLIDE, True),
+                                                          ("problem-05.g", HIT, False)])
+@pytest.mark.parametrize("rounding", [None, 1e-3])
+def test_impulse_rows_match_finite_differences(problem_file: str, skeleton: str, planar: bool, rounding):
+    """A hit that sets its object sliding has the planar rows (horizontal momentum, direction, the
+    tool's vertical change), one into flight the 3-D ones; both at the default and a sharper rounding."""
     from lgp_cli.optim.features import Impulse, ImpulseSign
 
-    world, steps = world_and_steps("problem-04.g", HIT_SLIDE)
+    world, steps = world_and_steps(problem_file, skeleton)
     entries = build_skeleton([s.geometry for s in steps])
     problem = build_problem(world, entries, [s.decision.rule for s in steps], "path",
                             Settings(steps=3, collisions="off"))
     layout = problem.layout
     (term,) = [t for t in problem.terms if isinstance(t, Impulse)]
     (sign,) = [t for t in problem.terms if isinstance(t, ImpulseSign)]
+    assert term.planar == planar and term.rows == (4 if planar else 6)
+    if rounding is not None:
+        term.rounding = rounding
     x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
-    term.touch.evaluate(PathKinematics(layout, x))  # the witness point the direction rows start from
-    assert np.linalg.norm(term.touch.last_points[term.s]) > 0
     for checked in (term, sign):
         assert_jacobian_matches_finite_differences(lambda y, t=checked: _term_dense(t, layout, y), x, checked)
+
+
+def test_the_hit_direction_is_the_contact_normal_and_stays_put_along_a_face():
+    """u runs from the tool's core box to the ball's centre: over a face it is the face's normal
+    whatever the ball's place along the face (with a point fixed on the tool it would turn), and with
+    a sharp rounding it is coal's contact normal, near an edge too."""
+    from lgp_cli.kin.distance import DistanceQuery
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.features import SHARP_ROUNDING, Impulse, _hit_direction
+
+    world, steps = world_and_steps("problem-04.g", HIT_SLIDE)
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "path", Settings(steps=3, collisions="off"))
+    (term,) = [t for t in problem.terms if isinstance(t, Impulse)]
+    pk = PathKinematics(problem.layout, problem.layout.x0)
+    s, (a, b) = term.s, term.frames
+    Ra, pa = pk.rot(a, s), pk.pos(a, s)
+    half = term.core[1]
+    assert np.allclose(half, [0.39, 0.0025, 0.01])  # the .8 x .025 x .04 stick less its 1 cm rounding
+
+    def direction(local: np.ndarray, rounding: float) -> np.ndarray:
+        """u with the ball's centre moved to `local` in the stick's coordinates (the stick stays)."""
+        class Moved:
+            def __getattr__(self, name):
+                return getattr(pk, name)
+
+            def pos(self, frame, k):
+                return pa + Ra @ local if frame == b else pk.pos(frame, k)
+
+        return _hit_direction(Moved(), term.frames, s, term.core, rounding)[0]
+
+    for x_along in (-0.3, 0.0, 0.25):  # over the side face: its normal, wherever along the stick
+        assert np.allclose(direction(np.array([x_along, 0.0325, 0.0]), term.rounding), Ra[:, 1], atol=1e-6)
+    ball, stick = world.shape(b), world.shape(a)
+    query = DistanceQuery(stick.geometry, ball.geometry)
+    for local in (np.array([0.4, 0.03, 0.0]), np.array([0.395, 0.02, 0.02])):  # round the end cap's edges
+        centre = pa + Ra @ local
+        R_ball = pk.rot(b, s)
+        normal = query(Ra, pa, R_ball, centre).normal
+        assert np.allclose(direction(local, SHARP_ROUNDING), normal, atol=1e-4)
 
 
 def test_a_bound_tolerance_loosens_the_keyframe_levels_only(throw_setup):
@@ -269,7 +352,6 @@ def test_a_bound_tolerance_loosens_the_keyframe_levels_only(throw_setup):
 
 @pytest.mark.parametrize("level", ["pose", "sequence"])
 def test_hit_direction_rows_match_finite_differences(level: str):
-    from lgp_cli.optim.evaluation import PathKinematics
     from lgp_cli.optim.features import HitDirection
 
     world, steps = world_and_steps("problem-04.g", HIT_SLIDE)
@@ -279,7 +361,6 @@ def test_hit_direction_rows_match_finite_differences(level: str):
     terms = [t for t in problem.terms if isinstance(t, HitDirection)]
     assert sorted(t.kind for t in terms) == ["eq", "ineq"]
     x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
-    terms[0].touch.evaluate(PathKinematics(layout, x))
     for term in terms:
         assert_jacobian_matches_finite_differences(lambda y, t=term: _term_dense(t, layout, y), x, term)
 

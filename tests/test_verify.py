@@ -184,6 +184,16 @@ def test_a_hit_pushing_sideways_fails_impulse_direction(world, run):
     assert report.worst("impulse direction").amount == pytest.approx(0.3, rel=1e-6)
 
 
+def test_a_tool_bouncing_up_off_a_sliding_puck_fails_impulse_momentum(world, run):
+    """The table takes up only the blow's vertical part on the sliding puck: the striker's own
+    vertical velocity change must match the blow, here (a level contact normal) zero."""
+    spec = hit(world)
+    spec.objects["puckA"][5:, 2] += 0.1 * (spec.times[5:] - spec.times[4])  # puckA leaves upwards at .1 m/s
+    report = run(spec)
+    assert "impulse momentum" in report.failed_kinds and "impulse direction" not in report.failed_kinds
+    assert report.worst("impulse momentum").amount == pytest.approx(2 * 0.1, rel=1e-6)  # m_A Δv_Az
+
+
 def test_keyframe_contacts_measure_their_distance(world, run):
     spec = at_home(world, 4)
     spec.event("touch", ["puckA", "puckB"], 2).event("inside", ["baxterL", "held"], 1)

@@ -72,6 +72,22 @@ def coal_geometry(shape: Shape, meshes: MeshLibrary | None = None):
     return None
 
 
+def core_box(shape: Shape, geometry) -> tuple[np.ndarray, np.ndarray]:
+    """Centre and half extents (3,) [m] in the shape's frame of its core: the box that the rounding
+    radius sweeps (a box's own extents, a sphere's centre, a capsule's segment) and, for other shapes,
+    their bounding box. Directions from the core to a point are smooth where a surface normal is not."""
+    if shape.type in (ShapeType.box, ShapeType.ssBox):
+        r = shape.radius if shape.type == ShapeType.ssBox else 0.0
+        return np.zeros(3), np.maximum(np.asarray(shape.size[:3], dtype=float) / 2 - r, 0.0)
+    if shape.type == ShapeType.sphere or geometry is None:
+        return np.zeros(3), np.zeros(3)
+    geometry.computeLocalAABB()
+    box = geometry.aabb_local
+    lo, hi = np.asarray(box.min_, dtype=float), np.asarray(box.max_, dtype=float)
+    swept = shape.radius if shape.type in (ShapeType.capsule, ShapeType.ssCvx) else 0.0
+    return (lo + hi) / 2, np.maximum((hi - lo) / 2 - swept, 0.0)
+
+
 def half_height(shape: Shape, meshes: MeshLibrary | None = None) -> float:
     """Half the shape's extent along its own z axis [m] (RAI's resting-height rule uses it)."""
     size, kind = shape.size, shape.type

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..kin.distance import DistanceQuery
+from ..kin.shapes import core_box
 from ..kin.world import World
 from ..lang.scene import DEFAULT_MASS
 from .evaluation import PathKinematics
@@ -228,7 +229,6 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
                               blocks_x=layout.quat_blocks))
     no_jumps = _no_jumps(modes, grid)
     pinned = {(t.frames[0], t.s) for t in no_jumps}  # object poses a NoJump already fixes
-    touches: dict[tuple[str, str, int], Distance] = {}
     for e in entries:
         s = grid.slice_of(e.start)
         if s < 0:
@@ -244,9 +244,7 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
             terms.append(Above("above", "ineq", e.frames, (s,) * 4, half=np.maximum(size / 2 - ABOVE_MARGIN, 0.005),
                                s=s))
         elif e.symbol == "touch":
-            term = _distance(world, e.frames, (s,), "touch")
-            touches[(*e.frames, s)] = term
-            terms.append(term)
+            terms.append(_distance(world, e.frames, (s,), "touch"))
         elif e.symbol == "overlap":
             shape = world.scene.frames[e.frames[0]].shape
             half = np.asarray(shape.size[:3]) / 2 if shape is not None and len(shape.size) >= 3 else np.ones(3)
@@ -262,9 +260,10 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
             slices = tuple(k for k in range(first, last + 1) for _ in range(3))
             terms.append(OnSurface("onSurface", "eq", e.frames, slices, height=world.resting_height(t, b)))
     if grid.order == 2:
-        terms.extend(_physics(world, entries, grid, modes, touches, settings))
+        terms.extend(_physics(world, entries, grid, modes, settings))
     else:
-        terms.extend(_hit_directions(entries, grid, modes, touches))
+        terms.extend(_hit_directions(world, entries, grid, modes))
+        terms.extend(_slides_on_tables(world, grid, modes, pinned))
     terms.extend(no_jumps)
     collision_terms = _collisions(world, layout, modes, entries, grid, settings, level, keep_pairs)
     terms.extend(collision_terms)
@@ -357,13 +356,18 @@ def _no_jumps(modes: ModePlan, grid: TimeGrid) -> list[Term]:
     return out
 
 
+def _core(world: World, frame: str) -> tuple[np.ndarray, np.ndarray]:
+    shape = world.shape(frame)
+    return core_box(shape.shape, shape.geometry)
+
+
 def _mass(world: World, frame: str) -> float:
     f = world.scene.frames[world.model.rigid_root(frame)]
     return f.mass or world.scene.frames[frame].mass or DEFAULT_MASS
 
 
 def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePlan,
-             touches: dict, settings: Settings) -> list[Term]:
+             settings: Settings) -> list[Term]:
     out: list[Term] = []
     hits = {}
     for e in entries:
@@ -371,10 +375,11 @@ def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: 
             s = grid.slice_of(e.start)
             if 0 <= s < grid.T - 1:
                 hits[(e.frames[1], s)] = e
-                touch = touches.get((*e.frames, s))
                 masses = (_mass(world, e.frames[0]), _mass(world, e.frames[1]))
-                impulse = Impulse("impulse", "eq", e.frames, (s,) * 6, times=grid.times, masses=masses, s=s,
-                                  touch=touch)
+                after = modes.segment_at(e.frames[1], s)
+                planar = after is not None and after.kind == "dynamicOn"
+                impulse = Impulse("impulse", "eq", e.frames, (s,) * (4 if planar else 6), times=grid.times,
+                                  masses=masses, s=s, core=_core(world, e.frames[0]), planar=planar)
                 out.extend((impulse, ImpulseSign("impulse sign", "ineq", e.frames, (s,), impulse=impulse)))
     gravity = np.array([0.0, 0.0, -settings.gravity]) if settings.gravity != 9.81 else GRAVITY
     for seg in modes.segments:
@@ -391,7 +396,7 @@ def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: 
     return out
 
 
-def _hit_directions(entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePlan, touches: dict) -> list[Term]:
+def _hit_directions(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePlan) -> list[Term]:
     """At levels without velocities, a struck object's next keyframe lies in the direction it was hit,
     so that the path level's impulse finds a contact it can push through."""
     out: list[Term] = []
@@ -404,9 +409,24 @@ def _hit_directions(entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePla
             continue
         end = min(seg.end + 1, grid.T - 1)
         if end > s:
-            touch = touches.get((*e.frames, s))
-            out.extend(HitDirection(f"hit direction{suffix}", kind, e.frames, (s,), s=s, e=end, touch=touch)
+            core = _core(world, e.frames[0])
+            out.extend(HitDirection(f"hit direction{suffix}", kind, e.frames, (s,), s=s, e=end, core=core)
                        for kind, suffix in (("eq", ""), ("ineq", " sign")))
+    return out
+
+
+def _slides_on_tables(world: World, grid: TimeGrid, modes: ModePlan, pinned: set) -> list[Term]:
+    """At levels without velocities, an object sliding on a table stays on it, up to the keyframe
+    after its slide, where the next mode (a grasp) takes it over: the path level's sliding rows
+    reach that slice too, so a keyframe that lifts the object off the table has no path."""
+    out: list[Term] = []
+    for seg in modes.segments:
+        if seg.kind != "dynamicOn":
+            continue
+        slices = [k for k in range(seg.start, min(seg.end + 1, grid.T - 1) + 1) if (seg.frame, k) not in pinned]
+        if slices:
+            out.append(OnSurface("onSurface", "eq", (seg.parent, seg.frame), tuple(k for k in slices for _ in range(3)),
+                                 height=world.resting_height(seg.parent, seg.frame)))
     return out
 
 

@@ -197,8 +197,6 @@ class Distance(Term):
     query: object = None  # kin.distance.DistanceQuery
     target: float = 0.0
     as_margin: bool = False  # True: rows margin − d <= 0 with target as margin
-    last_normals: dict = field(default_factory=dict)  # slice -> a-to-b unit normal at the last evaluation
-    last_points: dict = field(default_factory=dict)  # slice -> a's witness point in a's coordinates, likewise
 
     def _rows(self, pk: PathKinematics, jacobian: bool) -> tuple[np.ndarray, list[Block]]:
         """One coal query per slice; the Jacobians n·(J_b(p_b) − J_a(p_a)) batched per mode tree, using
@@ -214,8 +212,6 @@ class Distance(Term):
             for i, w in enumerate(where):
                 hit = self.query(Ra[i], Pa[i], Rb[i], Pb[i])
                 dist[w], pa[w], pb[w], normal[w] = hit.distance, hit.point_a, hit.point_b, hit.normal
-                self.last_normals[self.slices[w]] = hit.normal
-                self.last_points[self.slices[w]] = Ra[i].T @ (hit.point_a - Pa[i])
             if jacobian:
                 n = normal[where]
                 J = (np.einsum("ki,kin->kn", n, pk.tree_array("jpos", b, j)[r] - pk.tree_array("jpos", a, j)[r])
@@ -368,18 +364,26 @@ class Overlap(Term):
         return self.scale * value, [(0, pk.columns(s), self.scale * J)]
 
 
+CORE_ROUNDING = 0.005  # [m] how far from a core box's edges the hit direction starts to turn
+SHARP_ROUNDING = 1e-5  # [m] the rounding a hit's solution is sharpened to
+
+
 @dataclass(repr=False)
 class Impulse(Term):
     """A hit at slice s: m_A Δv_A + m_B Δv_B = 0 (3 rows) and Δv_B along the contact direction (3 rows
-    u × Δv_B, rank 2), u = (p_B − w)/|p_B − w| from A's witness point w to B's origin; Δv = v(s→s+1) −
-    v(s−1→s). w is a point fixed on A (its coordinates in A's frame from the touch term's last
-    evaluation), so the rows are smooth functions of x with exact Jacobians; at a touch of a rounded
-    B, u is the contact normal."""
+    u × Δv_B, rank 2), u from A's core box to B's origin (`_hit_direction`); Δv = v(s→s+1) − v(s−1→s).
+    `planar`: B slides on a horizontal table after the blow J u (J >= 0), and the table takes up its
+    vertical part on B. Then m_B Δv_B,xy = J u_xy and m_A Δv_A = −J u, so the rows are horizontal
+    momentum (2 rows), Δv_B along u_xy (1 row, u_x Δv_By − u_y Δv_Bx) and A's vertical change with
+    J = m_B u_xy · Δv_B / |u_xy|² (1 row, m_A Δv_Az |u_xy|² + m_B (u_xy · Δv_B) u_z): a blow from a
+    little above or below still sets B sliding, at the price of A's vertical velocity."""
 
     times: np.ndarray = field(default_factory=lambda: np.zeros(0))
     masses: tuple[float, float] = (1.0, 1.0)
     s: int = 0
-    touch: Distance | None = None  # supplies A's witness point of the contact at slice s
+    core: tuple = (np.zeros(3), np.zeros(3))  # A's core box: centre, half extents in A's coordinates [m]
+    planar: bool = False
+    rounding: float = CORE_ROUNDING  # [m] of the core box's edges (`_hit_direction`)
 
     def hit(self, pk: PathKinematics) -> tuple[dict[int, float], np.ndarray, np.ndarray, np.ndarray]:
         """The shared pieces: coefficients of p(s−1), p(s), p(s+1) in Δv, Δv_B (3,), the unit
@@ -390,7 +394,7 @@ class Impulse(Term):
         h2 = self.times[s + 1] - self.times[s]
         coef = {s + 1: 1.0 / h2, s: -1.0 / h2 - 1.0 / h1, s - 1: 1.0 / h1}
         dvb = sum(c * pk.pos(b, k) for k, c in coef.items())
-        u, du = _hit_direction(pk, self.frames, s, self.touch)
+        u, du = _hit_direction(pk, self.frames, s, self.core, self.rounding)
         return coef, dvb, u, du
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
@@ -398,59 +402,91 @@ class Impulse(Term):
         coef, dvb, u, du = self.hit(pk)
         ma, mb = self.masses
         dva = sum(c * pk.pos(a, k) for k, c in coef.items())
-        values = np.concatenate((ma * dva + mb * dvb, _cross_rows(u[None], dvb[None])[0]))
+        values, by_a, by_b, by_u = self.exchange(dva, dvb, u)
         blocks = []
         for k, c in coef.items():
             Ja, Jb = pk.jpos(a, k), pk.jpos(b, k)
-            if Ja is None:
-                continue
-            blocks.append((0, pk.columns(k), self.scale * c * np.vstack((ma * Ja + mb * Jb, _skew(u) @ Jb))))
-        # d(u × Δv_B) = −[Δv_B]× du
-        blocks.append((3, pk.columns(self.s), -self.scale * _skew(dvb) @ du))
+            if Ja is not None:
+                blocks.append((0, pk.columns(k), self.scale * c * (by_a @ Ja + by_b @ Jb)))
+        blocks.append((0, pk.columns(self.s), self.scale * by_u @ du))
         return self.scale * values, blocks
+
+    def exchange(self, dva: np.ndarray, dvb: np.ndarray, u: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The rows' values and their derivatives by Δv_A, Δv_B and u (each (rows, 3))."""
+        ma, mb = self.masses
+        if not self.planar:
+            values = np.concatenate((ma * dva + mb * dvb, np.cross(u, dvb)))
+            zero = np.zeros((3, 3))
+            return (values, np.vstack((ma * np.eye(3), zero)), np.vstack((mb * np.eye(3), _skew(u))),
+                    np.vstack((zero, -_skew(dvb))))
+        flat = u[0] ** 2 + u[1] ** 2
+        push = u[0] * dvb[0] + u[1] * dvb[1]
+        values = np.array([ma * dva[0] + mb * dvb[0], ma * dva[1] + mb * dvb[1],
+                           u[0] * dvb[1] - u[1] * dvb[0], ma * dva[2] * flat + mb * push * u[2]])
+        by_a = np.array([[ma, 0.0, 0.0], [0.0, ma, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, ma * flat]])
+        by_b = np.array([[mb, 0.0, 0.0], [0.0, mb, 0.0], [-u[1], u[0], 0.0], [mb * u[2] * u[0], mb * u[2] * u[1], 0.0]])
+        by_u = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [dvb[1], -dvb[0], 0.0],
+                         [2 * ma * dva[2] * u[0] + mb * dvb[0] * u[2], 2 * ma * dva[2] * u[1] + mb * dvb[1] * u[2],
+                          mb * push]])
+        return values, by_a, by_b, by_u
 
 
 def _hit_direction(pk: PathKinematics, frames: tuple[str, ...], s: int,
-                   touch: Distance | None) -> tuple[np.ndarray, np.ndarray]:
-    """u = (p_B − w)/|p_B − w| (3,) from A's witness point w of the touch at slice s (a point fixed on
-    A) to B's origin, and du/dx (3, n_s)."""
+                   core: tuple[np.ndarray, np.ndarray], rounding: float) -> tuple[np.ndarray, np.ndarray]:
+    """u = (p_B − w)/|p_B − w| (3,) from w, about the point of A's core box (centre, half extents in
+    A's coordinates) nearest to B's origin, and du/dx (3, n_s) exactly. w slides along the faces as B
+    moves, so that where B lies over a face u is that face's normal and B's motion leaves it unchanged
+    (a point fixed on A would turn u with every move of B across the face). The clamp to the box is
+    smoothed over `rounding` [m] (clip(l) = l − relu(l − h) + relu(−l − h) with softplus for relu):
+    an exact clamp turns u with a kink at the edges, where Gauss–Newton steps stall; a solution is
+    then sharpened with a small rounding, so that u is the contact normal."""
     a, b = frames
-    local = touch.last_points.get(s) if touch is not None else None
-    w = pk.pos(a, s) + pk.rot(a, s) @ (np.zeros(3) if local is None else local)
-    r = pk.pos(b, s) - w
+    centre, half = core
+    Ra, q = pk.rot(a, s), pk.pos(b, s) - pk.pos(a, s)
+    local = Ra.T @ q - centre
+    k = rounding
+    above, below = (local - half) / k, (-local - half) / k
+    clamped = local - k * np.logaddexp(0.0, above) + k * np.logaddexp(0.0, below)
+    slope = 1.0 - np.exp(-np.logaddexp(0.0, -above)) - np.exp(-np.logaddexp(0.0, -below))  # 1 − σ − σ
+    offset = Ra @ (clamped + centre)  # w − p_A
+    r = q - offset
     length = max(float(np.linalg.norm(r)), 1e-9)
     u = r / length
-    return u, (np.eye(3) - np.outer(u, u)) @ (pk.jpos(b, s) - pk.jpoint(a, s, w)) / length
+    P = (Ra * slope) @ Ra.T  # dw = dp_A + ω × (w − p_A) + P (dp_B − dp_A + q × ω)
+    dr = (np.eye(3) - P) @ (pk.jpos(b, s) - pk.jpos(a, s)) + (_skew(offset) - P @ _skew(q)) @ pk.jang(a, s)
+    return u, (np.eye(3) - np.outer(u, u)) @ dr / length
 
 
 @dataclass(repr=False)
 class HitDirection(Term):
     """Where the keyframe levels have no velocities: a resting B struck by A at slice s leaves along
     the contact direction u, so its horizontal displacement d = p_B(e) − p_B(s) to slice e (where its
-    flight or slide ends) points along u's horizontal part. With n = d_xy/|d_xy|, kind "eq" is the row
-    u_x n_y − u_y n_x = 0 and kind "ineq" the row `lean` − u_xy · n <= 0, which also keeps the blow
-    from coming from above or below (a vertical u would meet the first row trivially). Exact for free
-    flight and for sliding under Coulomb friction, neither of which turns a body sideways."""
+    flight or slide ends) points along u's horizontal part. Kind "eq" is the row u_x d_y − u_y d_x = 0
+    [m] and kind "ineq" the row `lean` |d|_ε − u_xy · d <= 0 with |d|_ε = √(|d|² + ε²), which also
+    keeps the blow from coming from above or below (a vertical u would meet the first row trivially)
+    and asks for a displacement of about ε at least. Both are smooth in d, also where B has not moved
+    yet (a start guess), which a unit direction d/|d| is not. Exact for free flight and for sliding
+    under Coulomb friction, neither of which turns a body sideways."""
 
     s: int = 0
     e: int = 0
-    touch: Distance | None = None
+    core: tuple = (np.zeros(3), np.zeros(3))  # as in Impulse
+    rounding: float = CORE_ROUNDING
     lean: float = 0.7  # least horizontal part of u along the travel direction (cos 45°)
+    epsilon: float = 1e-3  # [m]
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         b = self.frames[1]
-        u, du = _hit_direction(pk, self.frames, self.s, self.touch)
+        u, du = _hit_direction(pk, self.frames, self.s, self.core, self.rounding)
         d = (pk.pos(b, self.e) - pk.pos(b, self.s))[:2]
-        length = max(float(np.linalg.norm(d)), 1e-3)
-        n = d / length
-        dn_dd = (np.eye(2) - np.outer(n, n)) / length  # dn = dn_dd · dd
         if self.kind == "eq":
-            value = u[0] * n[1] - u[1] * n[0]
-            du_row, dn_row = np.array([n[1], -n[0]]), np.array([-u[1], u[0]])
+            value = u[0] * d[1] - u[1] * d[0]
+            du_row, dd_row = np.array([d[1], -d[0]]), np.array([-u[1], u[0]])
         else:
-            value = self.lean - (u[0] * n[0] + u[1] * n[1])
-            du_row, dn_row = -n, -u[:2]
-        dd_row = dn_row @ dn_dd
+            length = float(np.sqrt(d @ d + self.epsilon ** 2))
+            value = self.lean * length - u[:2] @ d
+            du_row, dd_row = -d, self.lean * d / length - u[:2]
         blocks = [(0, pk.columns(self.s), self.scale * (du_row @ du[:2] - dd_row @ pk.jpos(b, self.s)[:2])[None])]
         if pk.jpos(b, self.e) is not None:
             blocks.append((0, pk.columns(self.e), self.scale * (dd_row @ pk.jpos(b, self.e)[:2])[None]))
@@ -459,18 +495,29 @@ class HitDirection(Term):
 
 @dataclass(repr=False)
 class ImpulseSign(Term):
-    """A hit pushes, never pulls: −u · Δv_B <= 0 with u and Δv_B as in `Impulse` (same exact Jacobian)."""
+    """A hit pushes, never pulls: −u · Δv_B <= 0 with u and Δv_B as in `Impulse`. For a `planar`
+    impulse, as the keyframe levels' `HitDirection` asks: `lean` |Δv_B,xy|_ε − u_xy · Δv_B <= 0, a
+    blow that is mostly horizontal (|u_xy| >= lean), not one that presses B into its table."""
 
     impulse: Impulse | None = None
+    lean: float = 0.7
+    epsilon: float = 1e-3  # [m/s]
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         imp = self.impulse
         b = imp.frames[1]
         coef, dvb, u, du = imp.hit(pk)
-        blocks = [(0, pk.columns(k), -self.scale * c * (u @ pk.jpos(b, k))[None])
+        if imp.planar:
+            flat = np.array([dvb[0], dvb[1], 0.0])
+            length = float(np.sqrt(flat @ flat + self.epsilon ** 2))
+            value = self.lean * length - u @ flat
+            by_b, by_u = self.lean * flat / length - np.array([u[0], u[1], 0.0]), -flat
+        else:
+            value, by_b, by_u = -u @ dvb, -u, -dvb
+        blocks = [(0, pk.columns(k), self.scale * c * (by_b @ pk.jpos(b, k))[None])
                   for k, c in coef.items() if pk.jpos(b, k) is not None]
-        blocks.append((0, pk.columns(imp.s), -self.scale * (dvb @ du)[None]))
-        return -self.scale * np.array([u @ dvb]), blocks
+        blocks.append((0, pk.columns(imp.s), self.scale * (by_u @ du)[None]))
+        return self.scale * np.array([value]), blocks
 
 
 # --------------------------------------------------------------------------- collisions

@@ -116,6 +116,10 @@ class NLP:
             out[kind] = (np.concatenate(values) if values else np.zeros(0), _block_data(blocks))
         return out
 
+    def forget(self) -> None:
+        """Drop the cached evaluation: a term's parameters changed."""
+        self._cached_x = None
+
     def values(self, x: np.ndarray) -> dict:
         """{kind: values (m,)} at x without Jacobians (for trial points of a line search)."""
         if self._cached_x is not None and np.array_equal(x, self._cached_x):
@@ -255,10 +259,9 @@ def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
     Infeasibility is a result (LevelResult.feasible False). Returns the AuLa multipliers as well."""
     from .aula import AulaOptions, solve_aula
 
-    first = solve_aula(nlp, x0, AulaOptions(tolerance=options.tolerance * 0.1, max_seconds=options.max_seconds),
-                       warm)
-    max_eq, max_ineq, worst = nlp.violations(first.x)
     accept = options.bound_tolerance if options.bound_tolerance and level != "path" else options.tolerance
+    first = solve_aula(nlp, x0, AulaOptions(tolerance=accept * 0.1, max_seconds=options.max_seconds), warm)
+    max_eq, max_ineq, worst = nlp.violations(first.x)
     feasible = max_eq <= accept and max_ineq <= accept
     timed_out = first.timed_out and not feasible
     status = "augmented Lagrangian: " + ("converged" if feasible else

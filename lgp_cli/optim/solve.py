@@ -25,6 +25,7 @@ from .build import (
     hard_collisions,
 )
 from .evaluation import PathKinematics
+from .features import SHARP_ROUNDING, Impulse
 from .layout import Layout
 from .modes import DYNAMIC_KINDS, ModePlan
 from .nlp import SolverOptions, solve_nlp
@@ -41,7 +42,9 @@ class _Variables:
 
 
 def _segments_of(problem: Problem | _Variables, frame: str) -> list:
-    return [seg for seg in problem.modes.segments if seg.frame == frame]
+    """The frame's mode segments after its initial one: a level whose first keyframe is slice 0 has no
+    initial segment where a finer level has one, so counting it would pair the wrong segments."""
+    return [seg for seg in problem.modes.segments if seg.frame == frame and seg.kind != "initial"]
 
 
 def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, modes: ModePlan,
@@ -67,7 +70,10 @@ def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, mod
             seg = new.modes.segment_at(block.frame, s)
             if cols is None or seg is None or block.frame in _robot_frames(new):
                 continue
-            k = _segments_of(new, block.frame).index(seg)
+            segs = _segments_of(new, block.frame)
+            if seg not in segs:
+                continue
+            k = segs.index(seg)
             prev_segs = _segments_of(prev, block.frame)
             if k >= len(prev_segs):
                 continue
@@ -140,11 +146,37 @@ def _on_robot(world: World, frame: str) -> bool:
 def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
                       geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str] = LEVELS,
                       settings: Settings | None = None, options: SolverOptions | None = None,
-                      earlier: Plan | None = None, prefix: Plan | None = None) -> Plan:
+                      earlier: Plan | None = None, prefix: Plan | None = None, build_up: bool = False) -> Plan:
     """Optimize the skeleton whose decision k added the literals geometry[k-1], level by level.
     Levels that `earlier` (the same skeleton, same settings) already solved are taken from it. The
     first level starts from `prefix`'s solution of that level, if given: a plan of the first
-    decisions of this skeleton, so that one more decision continues where they ended."""
+    decisions of this skeleton, so that one more decision continues where they ended.
+    With `build_up`, a first level that fails from the start configuration is solved again action by
+    action, each prefix continuing from the one before: all keyframes at once can end in a local
+    minimum (a hit's keyframes pull the tool before it is grasped) that one more action at a time avoids."""
+    plan = _optimize(world, scene_path, domain_path, actions, geometry, levels, settings, options, earlier, prefix)
+    if not (build_up and prefix is None and len(actions) > 1 and plan.levels and not plan.levels[0].feasible):
+        return plan
+    spent = plan.timings.get("total", 0.0)
+    chain = None
+    for k in range(1, len(actions)):
+        chain = _optimize(world, scene_path, domain_path, actions[:k], geometry[:k], levels[:1], settings, options,
+                          None, chain)
+        spent += chain.timings.get("total", 0.0)
+        if not chain.feasible:
+            return plan
+    built = _optimize(world, scene_path, domain_path, actions, geometry, levels, settings, options, None, chain)
+    if not built.levels[0].feasible:
+        return plan
+    built.levels[0] = replace(built.levels[0], seconds=built.levels[0].seconds + spent,
+                              status=built.levels[0].status + ", built up action by action")
+    built.timings["total"] = built.timings.get("total", 0.0) + spent
+    return built
+
+
+def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
+              geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str], settings: Settings | None,
+              options: SolverOptions | None, earlier: Plan | None, prefix: Plan | None) -> Plan:
     settings = settings or Settings()
     options = options or SolverOptions()
     entries: list[SkeletonEntry] = build_skeleton(geometry)
@@ -186,7 +218,7 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             else:
                 warm = None
         problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
-        x, result, multipliers = solve_nlp(problem.nlp, level, problem.layout.x0, budget(), warm=warm)
+        x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0, budget, warm)
         result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])
         keep: frozenset = frozenset()
         for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
@@ -196,7 +228,7 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             keep = keep | frozenset(missed) | frozenset(problem.watched)
             seconds, iterations = result.seconds, result.iterations
             problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
-            x, result, multipliers = solve_nlp(problem.nlp, level, x, budget(), warm=multipliers)
+            x, result, multipliers = _solve_sharp(problem, level, x, budget, multipliers)
             result = replace(result, seconds=result.seconds + seconds, iterations=result.iterations + iterations)
         else:
             missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
@@ -212,6 +244,21 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             break
     plan.timings["total"] = time.perf_counter() - start
     return plan
+
+
+def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm):
+    """`solve_nlp`, and at the path level, where plans are checked against contact normals, once more
+    from a feasible solution with the hits' core boxes sharpened (`_hit_direction`)."""
+    x, result, multipliers = solve_nlp(problem.nlp, level, x0, budget(), warm=warm)
+    hits = [t for t in problem.terms if isinstance(t, Impulse)]
+    if level != "path" or not hits or not result.feasible:
+        return x, result, multipliers
+    for term in hits:
+        term.rounding = SHARP_ROUNDING
+    problem.nlp.forget()
+    x, sharp, multipliers = solve_nlp(problem.nlp, level, x, budget(), warm=multipliers)
+    return x, replace(sharp, seconds=sharp.seconds + result.seconds, iterations=sharp.iterations + result.iterations), \
+        multipliers
 
 
 def _remaining(options: SolverOptions, deadline: float) -> SolverOptions:

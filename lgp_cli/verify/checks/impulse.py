@@ -5,6 +5,11 @@ Velocities per frame: v⁻ = (p_s - p_{s-1})/h1, v⁺ = (p_{s+1} - p_s)/h2. Mome
 |m_A Δv_A + m_B Δv_B| [kg·m/s] with the scene's masses (`mass=`, default 1 kg). Direction violation
 [m/s]: the part of Δv_B off the signed-distance normal n from A to B at slice s, |Δv_B × n|, or all of
 |Δv_B| when it points against n.
+
+When B slides on a table from slice s on, the table takes up the vertical part of the blow J n on B:
+then m_B Δv_B,xy = J n_xy and m_A Δv_A = −J n. The momentum violation is the horizontal sum
+m_A Δv_A,xy + m_B Δv_B,xy with, as third component, m_A Δv_A,z + J n_z for J = m_B n_xy · Δv_B / |n_xy|²;
+the direction violation is Δv_B's horizontal part off n_xy.
 """
 
 from __future__ import annotations
@@ -31,17 +36,30 @@ def check_impulse(ctx: Context) -> Iterator[Finding | Unchecked]:
             p = ctx.slices.frame(f)[0]
             dv[f] = (p[s + 1] - p[s]) / (t[s + 1] - t[s]) - (p[s] - p[s - 1]) / (t[s] - t[s - 1])  # (3,) [m/s]
         ma, mb = ctx.mass(a), ctx.mass(b)
-        residual = ma * dv[a] + mb * dv[b]
-        yield Finding("impulse momentum", float(np.linalg.norm(residual)), (a, b), s, float(t[s]),
-                      detail=f"m_A Δv_A + m_B Δv_B with m = {ma:g}, {mb:g} kg: "
-                             f"{np.array2string(residual, precision=3)} kg·m/s")
         (ga, _), (gb, _) = distance_geometry(ctx.world, a), distance_geometry(ctx.world, b)
         hit = frame_distance(ga, gb, (ctx.slices.pos[s, ctx.slices.index(a)], ctx.slices.rot[s, ctx.slices.index(a)]),
                              (ctx.slices.pos[s, ctx.slices.index(b)], ctx.slices.rot[s, ctx.slices.index(b)]))
         n = np.asarray(hit.normal, dtype=float)
         n = n / max(float(np.linalg.norm(n)), 1e-300)
-        along = float(dv[b] @ n)
-        off = float(np.linalg.norm(np.cross(dv[b], n))) if along >= 0 else float(np.linalg.norm(dv[b]))
+        sliding = any(seg.frame == b and seg.start <= s + 1 <= seg.end for seg in ctx.segments("dynamicOn"))
+        if sliding:
+            flat = float(n[:2] @ n[:2])
+            blow = mb * float(n[:2] @ dv[b][:2]) / max(flat, 1e-300)  # J
+            residual = np.array([*(ma * dv[a][:2] + mb * dv[b][:2]), ma * dv[a][2] + blow * n[2]])
+            seen = "horizontal m_A Δv_A + m_B Δv_B, m_A Δv_Az + J n_z"
+            n_flat = n[:2] / max(np.sqrt(flat), 1e-300)
+            along = float(dv[b][:2] @ n_flat)
+            across = abs(float(dv[b][0] * n_flat[1] - dv[b][1] * n_flat[0]))
+            normal = "the normal's horizontal part"
+        else:
+            residual = ma * dv[a] + mb * dv[b]
+            seen = "m_A Δv_A + m_B Δv_B"
+            along = float(dv[b] @ n)
+            across = float(np.linalg.norm(np.cross(dv[b], n)))
+            normal = "the normal"
+        yield Finding("impulse momentum", float(np.linalg.norm(residual)), (a, b), s, float(t[s]),
+                      detail=f"{seen} with m = {ma:g}, {mb:g} kg: {np.array2string(residual, precision=3)} kg·m/s")
+        off = across if along >= 0 else float(np.linalg.norm(dv[b]))
         yield Finding("impulse direction", off, (a, b), s, float(t[s]),
-                      detail=f"|Δv_B| {np.linalg.norm(dv[b]):.3g} m/s, {along:.3g} m/s along the normal "
+                      detail=f"|Δv_B| {np.linalg.norm(dv[b]):.3g} m/s, {along:.3g} m/s along {normal} "
                              f"(distance {hit.distance:.3g} m)")
