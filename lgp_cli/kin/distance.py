@@ -47,6 +47,7 @@ class DistanceQuery:
         self._request.gjk_tolerance = tolerance
         self._request.epa_tolerance = tolerance
         self._result = coal.DistanceResult()
+        self._identity = coal.Transform3s()
 
     def __call__(self, R_a: np.ndarray, p_a: np.ndarray, R_b: np.ndarray, p_b: np.ndarray) -> Proximity:
         """Distance between the shapes at world poses (R (3, 3), p (3,)) of their frames."""
@@ -55,6 +56,15 @@ class DistanceQuery:
         result.clear()
         self._compute(Transform(R_a, p_a), Transform(R_b, p_b), self._request, result)
         return Proximity(result.min_distance, result.getNearestPoint1(), result.getNearestPoint2(), result.normal)
+
+    def relative(self, R: np.ndarray, p: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+        """(distance, a's witness point, a-to-b normal), the two vectors in a's coordinates, for b at
+        pose (R, p) relative to a. b's witness point is point_a + distance · normal. For inner loops:
+        one transform and no result object per call (the caller turns poses relative in one batch)."""
+        result = self._result
+        result.clear()
+        self._compute(self._identity, self._coal.Transform3s(R, p), self._request, result)
+        return result.min_distance, result.getNearestPoint1(), result.normal
 
     def __repr__(self) -> str:
         return f"DistanceQuery(tolerance={self._request.gjk_tolerance:g})"

@@ -535,9 +535,18 @@ def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.nda
     length = np.sqrt(np.einsum("ki,ki->k", diff, diff))
     dist = length - sa[:, 3] - sb[:, 3]
     normal = diff / np.maximum(length, 1e-12)[:, None]
-    for i in np.nonzero(dist <= term.broad)[0]:
-        hit = term.queries[p[i]](Ra[i], Pa[i], Rb[i], Pb[i])
-        dist[i], pa[i], pb[i], normal[i] = hit.distance, hit.point_a, hit.point_b, hit.normal
+    near = np.nonzero(dist <= term.broad)[0]
+    if len(near):
+        Rn = Ra[near]
+        R_rel = np.einsum("kji,kjl->kil", Rn, Rb[near])  # b's pose in a's coordinates
+        p_rel = np.einsum("kji,kj->ki", Rn, Pb[near] - Pa[near])
+        local = np.empty((len(near), 2, 3))  # a's witness point and the normal, in a's coordinates
+        for j, i in enumerate(near):
+            dist[i], local[j, 0], local[j, 1] = term.queries[p[i]].relative(R_rel[j], p_rel[j])
+        world = np.einsum("kij,kwj->kwi", Rn, local)
+        pa[near] = Pa[near] + world[:, 0]
+        normal[near] = world[:, 1]
+        pb[near] = pa[near] + dist[near, None] * normal[near]
     g = term.margin - dist
     if not jacobian:
         return g, None
