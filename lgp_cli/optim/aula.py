@@ -70,9 +70,11 @@ def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: 
 
 
 def _value(nlp: NLP, x: np.ndarray, lam_h, lam_g, mu) -> float:
-    """The augmented Lagrangian's value alone (no Jacobians): what a trial step needs."""
-    ev = nlp.values(x)
-    r_c, h, g = ev["sos"], ev["eq"], ev["ineq"]
+    """The augmented Lagrangian's value at a trial point. Evaluated with Jacobians, which cost little
+    more than the values (the distance queries dominate both) and are then at hand, cached, when the
+    trial is accepted, as it mostly is."""
+    ev = nlp.evaluate(x)
+    r_c, h, g = ev["sos"][0], ev["eq"][0], ev["ineq"][0]
     active = (g > 0) | (lam_g > 0)
     r_h = h + lam_h / (2 * mu)
     r_g = np.where(active, g + lam_g / (2 * mu), 0.0)
