@@ -119,3 +119,22 @@ def test_a_hit_conserves_the_momentum_of_stick_and_ball_in_the_slice_arithmetic(
     assert abs(ball[2]) <= 1e-9  # it slides
     checked = run("verify", out / "plan.json", "--tolerance", "1e-5")
     assert checked.exit_code == 0, checked.output
+
+
+ATTACH = "(grasp baxterL shaftA) (attach endA baseB baxterL) (push shaftB redBall table1) (grasp baxterR redBall)"
+
+
+def test_two_short_sticks_joined_end_to_end_bring_the_ball_into_reach(tmp_path: Path):
+    """The attach plan of the two-sticks scene: feasible on the path, accepted by `lgp verify` (which
+    checks that the joined pieces keep their relative pose and touched when joined), the ball ends in
+    the right gripper."""
+    out = tmp_path / "attach"
+    solved = run("solve", SCENES / "creation" / "two-sticks.g", DOMAINS / "tool_creation.g", "--skeleton", ATTACH,
+                 "-o", out)
+    assert solved.exit_code == 0, solved.output
+    checked = run("verify", out / "plan.json")
+    assert checked.exit_code == 0, checked.output
+    assert "attach touch" in checked.output and "not applicable" not in checked.output.split("attach touch")[1][:40]
+    traj = json.loads((out / "plan.json").read_text())["trajectory"]
+    last = [m for m in traj["modes"] if m["frame"] == "redBall"][-1]
+    assert (last["kind"], last["parent"]) == ("stable", "baxterR")

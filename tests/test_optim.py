@@ -144,6 +144,30 @@ def test_a_finer_level_starts_where_the_coarser_one_holds_the_grasped_tool():
     assert np.allclose(after.rot("stick", s), before.rot("stick", 0), atol=1e-9)
 
 
+def test_the_second_start_guess_holds_tools_as_at_home_and_the_last_grasp_as_before():
+    """The path level's second start guess keeps a tool held over several slices at its grasp from
+    the start configuration (the layout's default), and transfers everything else as the first does."""
+    from lgp_cli.optim.solve import transfer
+
+    world, steps = world_and_steps("problem-01.g", PUSH)
+    entries, names = build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps]
+    sequence = build_problem(world, entries, names, "sequence", Settings(collisions="off"))
+    x = sequence.layout.x0 + 0.02 * np.random.default_rng(6).standard_normal(sequence.layout.n)
+    guesses = {}
+    for at_home in (False, True):
+        path = build_problem(world, entries, names, "path", Settings(collisions="off"),
+                             x_init=lambda lay, modes, grid, h=at_home: transfer(sequence, x, lay, modes, grid, h))
+        guesses[at_home] = path
+    default = build_problem(world, entries, names, "path", Settings(collisions="off")).layout.x0
+    first, second = guesses[False].layout, guesses[True].layout
+    stick = first.block_columns("stick", first.grid.keyframes[0])  # held from the grasp to the end
+    ball = first.block_columns("redBall", first.grid.T - 1)  # grasped at the last slice only
+    assert np.allclose(second.x0[stick], default[stick]) and not np.allclose(first.x0[stick], default[stick])
+    assert np.allclose(second.x0[ball], first.x0[ball])
+    n = first.n_robot * first.grid.T
+    assert np.allclose(second.x0[:n], first.x0[:n])  # the same robot joints
+
+
 def test_a_slide_stays_on_its_table_at_the_keyframes():
     """Without velocities a struck ball could rise to the gripper at the next keyframe; it slides on
     the table up to the slice where it is grasped, as the path level's sliding rows have it."""
@@ -197,30 +221,6 @@ def test_collision_broad_phase_is_a_lower_bound_with_an_exact_jacobian(push_path
     finally:
         term.broad = 0.05
         term._plans.clear()
-
-
-@pytest.fixture(scope="module")
-def attach_pose():
-    scene = load_scene(SCENES / "creation" / "two-sticks.g")
-    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
-    steps = follow(problem.logic, problem.start, parse_decisions(
-        "(grasp baxterL shaftA) (attach endA baseB baxterL) (push shaftB redBall table1) (grasp baxterR redBall)"))
-    return build_problem(World(scene), build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
-                         "pose", Settings())
-
-
-@pytest.mark.parametrize("which", ["push_path", "attach_pose"])
-def test_values_alone_agree_with_the_full_evaluation(request, which: str):
-    problem = request.getfixturevalue(which)
-    assert {"no jump", "touch"} <= {t.name for t in problem.terms}
-    assert which != "attach_pose" or "overlap" in {t.name for t in problem.terms}
-    nlp = problem.nlp
-    x = problem.layout.x0 + 0.01
-    full = nlp.evaluate(x)
-    nlp._cached_x = None
-    alone = nlp.values(x + 0.0)
-    for kind in ("sos", "eq", "ineq"):
-        assert np.allclose(alone[kind], full[kind][0], atol=1e-9), kind
 
 
 @pytest.mark.parametrize("broad", [0.05, -np.inf])

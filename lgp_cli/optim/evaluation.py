@@ -65,14 +65,6 @@ class PathKinematics:
         j, r = self._where(s)
         return self._per_tree("jang", frame, j)[r]
 
-    def jpoint(self, frame: str | int, s: int, point: np.ndarray) -> np.ndarray | None:
-        """(3, n_s) Jacobian of a world point fixed on `frame`: v = v_frame + ω × (point − p_frame)."""
-        if s < 0:
-            return None
-        Jp, Jw = self.jpos(frame, s), self.jang(frame, s)
-        dx, dy, dz = point - self.pos(frame, s)
-        return Jp - np.array([[0.0, -dz, dy], [dz, 0.0, -dx], [-dy, dx, 0.0]]) @ Jw
-
     def before_switch(self, s: int) -> tuple[Kinematics, np.ndarray]:
         """Kinematics of the world just before a switch at slice s (slice s − 1's tree with slice s's
         robot configuration) and its x-columns; for s = 0 the start configuration (no columns)."""

@@ -75,7 +75,7 @@ class Term:
         raise NotImplementedError
 
     def values(self, pk: PathKinematics) -> np.ndarray:
-        """The rows' values alone (R,); terms with costly Jacobians skip them here."""
+        """The rows' values alone (R,)."""
         return self.evaluate(pk)[0]
 
     def row_groups(self) -> list[tuple[tuple[str, ...], int, int]]:
@@ -198,7 +198,7 @@ class Distance(Term):
     target: float = 0.0
     as_margin: bool = False  # True: rows margin − d <= 0 with target as margin
 
-    def _rows(self, pk: PathKinematics, jacobian: bool) -> tuple[np.ndarray, list[Block]]:
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         """One coal query per slice; the Jacobians n·(J_b(p_b) − J_a(p_a)) batched per mode tree, using
         nᵀ[d]×J_ω = (n × d)ᵀ J_ω for witness points at offset d from their frames; one block per tree."""
         a, b = self.frames
@@ -212,19 +212,12 @@ class Distance(Term):
             for i, w in enumerate(where):
                 hit = self.query(Ra[i], Pa[i], Rb[i], Pb[i])
                 dist[w], pa[w], pb[w], normal[w] = hit.distance, hit.point_a, hit.point_b, hit.normal
-            if jacobian:
-                n = normal[where]
-                J = (np.einsum("ki,kin->kn", n, pk.tree_array("jpos", b, j)[r] - pk.tree_array("jpos", a, j)[r])
-                     - np.einsum("ki,kin->kn", _cross_rows(n, pb[where] - Pb), pk.tree_array("jang", b, j)[r])
-                     + np.einsum("ki,kin->kn", _cross_rows(n, pa[where] - Pa), pk.tree_array("jang", a, j)[r]))
-                blocks.append((where, pk.layout.index[j][r], factor * J))
+            n = normal[where]
+            J = (np.einsum("ki,kin->kn", n, pk.tree_array("jpos", b, j)[r] - pk.tree_array("jpos", a, j)[r])
+                 - np.einsum("ki,kin->kn", _cross_rows(n, pb[where] - Pb), pk.tree_array("jang", b, j)[r])
+                 + np.einsum("ki,kin->kn", _cross_rows(n, pa[where] - Pa), pk.tree_array("jang", a, j)[r]))
+            blocks.append((where, pk.layout.index[j][r], factor * J))
         return factor * (dist - self.target), blocks
-
-    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
-        return self._rows(pk, True)
-
-    def values(self, pk: PathKinematics) -> np.ndarray:
-        return self._rows(pk, False)[0]
 
 
 @dataclass(repr=False)
@@ -258,12 +251,6 @@ class NoJump(Term):
     where the push left it."""
 
     s: int = 0
-
-    def values(self, pk: PathKinematics) -> np.ndarray:
-        (f,) = self.frames
-        old, _ = pk.before_switch(self.s)
-        dr, _ = rotation_error(old.rotation(f)[0], pk.rot(f, self.s))
-        return self.scale * np.concatenate((pk.pos(f, self.s) - old.position(f)[0], dr))
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         (f,) = self.frames
@@ -348,10 +335,6 @@ class Overlap(Term):
         R = pk.rot(a, self.s)
         d = pk.pos(b, self.s) - pk.pos(a, self.s)
         return d, R[:, int(np.argmax(np.abs(R.T @ d) / self.half))]
-
-    def values(self, pk: PathKinematics) -> np.ndarray:
-        d, n = self._normal(pk)
-        return self.scale * (d - n * (n @ d))
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         a, b = self.frames
@@ -522,10 +505,10 @@ class ImpulseSign(Term):
 
 # --------------------------------------------------------------------------- collisions
 
-def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.ndarray, ib: np.ndarray,
-               jacobian: bool) -> tuple[np.ndarray, np.ndarray | None]:
+def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.ndarray, ib: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray]:
     """margin − d (k,) of pairs p at rows r of `kin`, and d(margin − d)/dq (k, n) w.r.t. kin's
-    configuration (None without `jacobian`)."""
+    configuration."""
     R, P = kin.rotation(frames), kin.position(frames)  # (S_j, K, 3, 3), (S_j, K, 3)
     Ra, Rb, Pa, Pb = R[r, ia], R[r, ib], P[r, ia], P[r, ib]  # (k, 3, 3), (k, 3)
     sa, sb = term.spheres[p, 0], term.spheres[p, 1]  # (k, 4)
@@ -548,8 +531,6 @@ def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.nda
         normal[near] = world[:, 1]
         pb[near] = pa[near] + dist[near, None] * normal[near]
     g = term.margin - dist
-    if not jacobian:
-        return g, None
     Jp, Jw = kin.jacobian_pos(frames), kin.jacobian_ang(frames)  # (S_j, K, 3, n_j)
     J = (np.einsum("ki,kin->kn", normal, Jp[r, ib] - Jp[r, ia])
          - np.einsum("ki,kin->kn", _cross_rows(normal, pb - Pb), Jw[r, ib])
@@ -600,23 +581,16 @@ class Collisions(Term):
             self._plans = {key: plan}
         return plan
 
-    def _rows(self, pk: PathKinematics, jacobian: bool) -> tuple[np.ndarray, list[Block]]:
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         gap = np.empty(self.rows)  # margin − d
         blocks: list[Block] = []
         penalty = self.kind == "sos"
         for j, rows, p, r, frames, ia, ib in self._plan(pk):
-            g, J = _pair_gaps(self, pk.kins[j], r, p, frames, ia, ib, jacobian)
+            g, J = _pair_gaps(self, pk.kins[j], r, p, frames, ia, ib)
             gap[rows] = g
-            if jacobian:
-                weight = np.where(g > 0, self.scale, 0.0) if penalty else np.full(len(g), self.scale)
-                blocks.append((rows, pk.layout.index[j][r], weight[:, None] * J))
+            weight = np.where(g > 0, self.scale, 0.0) if penalty else np.full(len(g), self.scale)
+            blocks.append((rows, pk.layout.index[j][r], weight[:, None] * J))
         return self.scale * (np.maximum(gap, 0.0) if penalty else gap), blocks
-
-    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
-        return self._rows(pk, True)
-
-    def values(self, pk: PathKinematics) -> np.ndarray:
-        return self._rows(pk, False)[0]
 
     def __repr__(self) -> str:
         return f"Collisions({self.kind}: {len(self.pairs)} pairs, {self.rows} rows, margin {self.margin:g} m)"
@@ -679,7 +653,7 @@ class MidpointCollisions(Term):
             self._plans = {key: plan}
         return plan
 
-    def _rows(self, pk: PathKinematics, jacobian: bool) -> tuple[np.ndarray, list[Block]]:
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         from ..kin.fk import forward
 
         gap = np.empty(self.rows)
@@ -688,18 +662,11 @@ class MidpointCollisions(Term):
             model = pk.layout.trees[j].model
             start = np.where(wa[:, None] > 0, pk.x[ca], model.q0[None])  # s = −1: the start configuration
             kin = forward(model, 0.5 * (start + pk.x[cb]))
-            g, J = _pair_gaps(self, kin, m, p, frames, ia, ib, jacobian)
+            g, J = _pair_gaps(self, kin, m, p, frames, ia, ib)
             gap[rows] = g
-            if jacobian:
-                half = 0.5 * self.scale * J
-                blocks.append((rows, np.hstack((ca[m], cb[m])), np.hstack((wa[m, None] * half, half))))
+            half = 0.5 * self.scale * J
+            blocks.append((rows, np.hstack((ca[m], cb[m])), np.hstack((wa[m, None] * half, half))))
         return self.scale * gap, blocks
-
-    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
-        return self._rows(pk, True)
-
-    def values(self, pk: PathKinematics) -> np.ndarray:
-        return self._rows(pk, False)[0]
 
     def __repr__(self) -> str:
         return f"MidpointCollisions({len(self.pairs)} pairs, {self.rows} rows, margin {self.margin:g} m)"

@@ -120,17 +120,6 @@ class NLP:
         """Drop the cached evaluation: a term's parameters changed."""
         self._cached_x = None
 
-    def values(self, x: np.ndarray) -> dict:
-        """{kind: values (m,)} at x without Jacobians (for trial points of a line search)."""
-        if self._cached_x is not None and np.array_equal(x, self._cached_x):
-            return {kind: v for kind, (v, _) in self._cached.items()}
-        pk = PathKinematics(self.layout, x)
-        out = {}
-        for kind, group in self.groups.items():
-            vs = [term.values(pk) for term in group.terms]
-            out[kind] = np.concatenate(vs) if vs else np.zeros(0)
-        return out
-
     def evaluate(self, x: np.ndarray) -> dict:
         """{kind: (values (m,), Jacobian data (nnz,) on (group.rows, group.cols))} at x."""
         if self._cached_x is not None and np.array_equal(x, self._cached_x):

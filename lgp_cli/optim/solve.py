@@ -48,11 +48,15 @@ def _segments_of(problem: Problem | _Variables, frame: str) -> list:
 
 
 def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, modes: ModePlan,
-             grid: TimeGrid) -> np.ndarray:
+             grid: TimeGrid, held_as_at_home: bool = False) -> np.ndarray:
     """A start guess on (layout, modes, grid) from the solution of `prev`: robot joints interpolated in
     time, object blocks copied from the same mode segment (free and sliding objects moved on in time,
-    `_flight_guess`)."""
+    `_flight_guess`). With `held_as_at_home`, an object a gripper holds over several slices (a tool)
+    keeps instead the pose relative to it that it has in the start configuration (the layout's
+    default): away from where it was grasped, so that the joints interpolated between keyframes do not
+    drag a long tool through its table."""
     new = _Variables(layout, modes, grid)
+    grippers = _grippers(new) if held_as_at_home else set()
     x = new.layout.x0.copy()
     nr = new.layout.n_robot
     home = new.layout.base.q0[:nr]
@@ -71,7 +75,7 @@ def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, mod
             if cols is None or seg is None or block.frame in _robot_frames(new):
                 continue
             segs = _segments_of(new, block.frame)
-            if seg not in segs:
+            if seg not in segs or (seg.kind == "stable" and seg.parent in grippers and seg.end > seg.start):
                 continue
             k = segs.index(seg)
             prev_segs = _segments_of(prev, block.frame)
@@ -86,6 +90,24 @@ def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, mod
                 pk_prev = pk_prev or PathKinematics(prev.layout, x_prev)
                 x[cols] += _flight_guess(pk_prev, prev, model, block, pseg, new.grid.times[s])
     return np.clip(x, new.layout.lb, new.layout.ub)
+
+
+def _grippers(new: _Variables) -> set[str]:
+    """Frames of the robot that hold objects in some stable mode (not objects riding on objects)."""
+    robot = _robot_frames(new) | set(new.layout.base.robot_frames)
+    objects = {seg.frame for seg in new.modes.segments}
+    out = set()
+    for seg in new.modes.segments:
+        if seg.kind != "stable" or seg.parent is None:
+            continue
+        model = new.layout.trees[new.layout.tree_of[seg.start]].model
+        i = model.index.get(seg.parent)
+        while i is not None and i >= 0 and model.frames[i].name not in objects:
+            if model.frames[i].name in robot:
+                out.add(seg.parent)
+                break
+            i = int(model.parent[i])
+    return out
 
 
 def _flight_guess(pk: PathKinematics, prev: Problem | _Variables, model, block, pseg, t: float) -> np.ndarray:
@@ -204,37 +226,16 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
             plan.timings[level] = earlier.timings.get(level, 0.0)
             continue
         budget = partial(_remaining, options, t0 + options.max_seconds)  # the level's stages share its time
-        warm, spent = None, (0.0, 0)
-        if level == "path" and hard_collisions(settings, level):
-            # first with collisions as a penalty, to a loose tolerance (a start guess that cuts through
-            # things is a poor place to meet hard inequalities), then hard from there, continuing the
-            # multipliers
-            soft = build_problem(world, entries, names, level, replace(settings, collisions="penalty"),
-                                 x_init=start_guess)
-            x, result, warm = solve_nlp(soft.nlp, level, soft.layout.x0,
-                                        replace(budget(), tolerance=10 * options.tolerance))
-            if result.feasible:
-                start_guess, spent = x, (result.seconds, result.iterations)
-            else:
-                warm = None
-        problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
-        x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0, budget, warm)
-        result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])
-        keep: frozenset = frozenset()
-        for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
-            missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
-            if not missed:
-                break
-            keep = keep | frozenset(missed) | frozenset(problem.watched)
-            seconds, iterations = result.seconds, result.iterations
-            problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
-            x, result, multipliers = _solve_sharp(problem, level, x, budget, multipliers)
-            result = replace(result, seconds=result.seconds + seconds, iterations=result.iterations + iterations)
-        else:
-            missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
-            if missed:  # honest: a collision the NLP never saw makes the level infeasible
-                found = tuple(Violation("collision (unwatched)", pair, s, HARD_MARGIN) for pair, s in missed.items())
-                result = replace(result, feasible=False, violations=found[:5] + result.violations)
+        problem, x, result = _solve_level(world, entries, names, level, settings, options, start_guess, budget)
+        if level == "path" and prev is not None and not result.feasible and not result.timed_out:
+            # a second start guess: held tools as the grasp holds them at home (`transfer`)
+            again = _solve_level(world, entries, names, level, settings, options,
+                                 partial(transfer, *prev, held_as_at_home=True), budget)
+            spent = (result.seconds, result.iterations)
+            if again[2].feasible:
+                problem, x, result = again
+                result = replace(result, status=result.status + ", from the second start guess")
+            result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])
         plan.timings[level] = time.perf_counter() - t0
         plan.levels.append(result)
         plan.solutions[level] = x
@@ -244,6 +245,42 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
             break
     plan.timings["total"] = time.perf_counter() - start
     return plan
+
+
+def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], level: str, settings: Settings,
+                 options: SolverOptions, start_guess, budget) -> tuple[Problem, np.ndarray, LevelResult]:
+    """One level from a start guess: at the path level first with collisions as a penalty, to a
+    loose tolerance (a start guess that cuts through things is a poor place to meet hard
+    inequalities), then hard from there, continuing the multipliers; then the collision re-check."""
+    warm, spent = None, (0.0, 0)
+    if level == "path" and hard_collisions(settings, level):
+        soft = build_problem(world, entries, names, level, replace(settings, collisions="penalty"),
+                             x_init=start_guess)
+        loose = replace(budget(), tolerance=10 * options.tolerance)
+        x, result, warm = solve_nlp(soft.nlp, level, soft.layout.x0, loose)
+        if result.feasible:
+            start_guess, spent = x, (result.seconds, result.iterations)
+        else:
+            warm = None
+    problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
+    x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0, budget, warm)
+    result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])
+    keep: frozenset = frozenset()
+    for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
+        missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
+        if not missed:
+            break
+        keep = keep | frozenset(missed) | frozenset(problem.watched)
+        seconds, iterations = result.seconds, result.iterations
+        problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
+        x, result, multipliers = _solve_sharp(problem, level, x, budget, multipliers)
+        result = replace(result, seconds=result.seconds + seconds, iterations=result.iterations + iterations)
+    else:
+        missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
+        if missed:  # honest: a collision the NLP never saw makes the level infeasible
+            found = tuple(Violation("collision (unwatched)", pair, s, HARD_MARGIN) for pair, s in missed.items())
+            result = replace(result, feasible=False, violations=found[:5] + result.violations)
+    return problem, x, result
 
 
 def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm):
