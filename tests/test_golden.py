@@ -138,3 +138,27 @@ def test_two_short_sticks_joined_end_to_end_bring_the_ball_into_reach(tmp_path: 
     traj = json.loads((out / "plan.json").read_text())["trajectory"]
     last = [m for m in traj["modes"] if m["frame"] == "redBall"][-1]
     assert (last["kind"], last["parent"]) == ("stable", "baxterR")
+
+
+def test_the_parts_of_a_held_hook_move_rigidly_between_slices_in_lgp_verify(tmp_path: Path):
+    """The hook's tip has no mode of its own (its shaft is grasped): between slices it swings with
+    the shaft and the hand, as the optimizer has it, instead of cutting the chord of its own poses."""
+    import numpy as np
+
+    from lgp_cli.verify.context import build_context
+    from lgp_cli.verify.motion import Points
+    from lgp_cli.verify.plan_file import read_plan
+    from lgp_cli.verify.run import load_world
+
+    out = tmp_path / "p01"
+    solved = run("solve", SCENES / "tool_use" / "problem-01.g", DOMAINS / "tool_use.g", "--skeleton", PUSH, "-o", out)
+    assert solved.exit_code == 0, solved.output
+    plan = read_plan(out / "plan.json")
+    ctx = build_context(plan, load_world(SCENES / "tool_use" / "problem-01.g"), 1e-3, 4)
+    snap = ctx.motion.at(Points.with_substeps(plan.slices, 4))
+    shaft, tip = snap.model.index["stick"], snap.model.index["stickTip"]
+    relative = np.einsum("pji,pjk->pik", snap.rot[:, shaft], snap.rot[:, tip])
+    offset = np.einsum("pji,pj->pi", snap.rot[:, shaft], snap.pos[:, tip] - snap.pos[:, shaft])
+    assert np.abs(relative - relative[0]).max() < 1e-9 and np.abs(offset - offset[0]).max() < 1e-9
+    moved = np.linalg.norm(snap.pos[:, tip] - snap.pos[0, tip], axis=1).max()
+    assert moved > 0.3  # the hook does swing round

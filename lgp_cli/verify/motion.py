@@ -3,7 +3,7 @@
 Robot frames come from forward kinematics of the plan's joint values (linear in joint space between
 slices); every other frame from the plan's `objects` poses (lerp of positions, slerp of orientations),
 except that between two slices of one stable mode a frame rides on its parent (a held tool swings with
-the hand instead of cutting the chord).
+the hand instead of cutting the chord), and the other listed parts of its rigid body with it.
 A non-robot frame the plan does not list (a shapeless body root, a marker on an object) rides on a
 listed frame of its rigid body, else on its nearest listed ancestor, at the scene's relative pose;
 failing both it stays where the scene puts it. This is the only place that turns plan data into poses,
@@ -198,10 +198,16 @@ class Motion:
         rides = [m for m in self.plan.modes if m.kind in RIDING_KINDS and m.parent in index and m.frame in index
                  and index[m.frame] in self._given_set]
         source = {i: s for i, (s, _, _) in self.derived.items()}
+        mates = self._rigid_mates
+        body = {g: f for f, gs in mates.items() for g in gs}  # a mate moves once its body's moded frame has
         pending = {index[m.frame] for m in rides}
+
+        def placed_after(parent: int) -> int:
+            parent = source.get(parent, parent)
+            return body.get(parent, parent)
+
         for _ in range(len(rides)):
-            ready = [m for m in rides if index[m.frame] in pending
-                     and source.get(index[m.parent], index[m.parent]) not in pending]
+            ready = [m for m in rides if index[m.frame] in pending and placed_after(index[m.parent]) not in pending]
             if not ready:
                 break
             for m in ready:
@@ -217,6 +223,29 @@ class Motion:
                 pos[k, f] = pos[k, p] + np.einsum("kij,kj->ki", rot[k, p], off_p)
                 rot[k, f] = rot[k, p] @ off_R
                 self._place_derived(pos, rot, {f})
+                RfT = np.swapaxes(Rf0, -1, -2)
+                for g in mates.get(f, ()):  # the other listed parts of its rigid body move with it
+                    Rg0, pg0 = self._slice_pose(g, lo[k])
+                    pos[k, g] = pos[k, f] + np.einsum("kij,kj->ki", rot[k, f],
+                                                      np.einsum("kij,kj->ki", RfT, pg0 - pf0))
+                    rot[k, g] = rot[k, f] @ (RfT @ Rg0)
+                    self._place_derived(pos, rot, {g})
+
+    @cached_property
+    def _rigid_mates(self) -> dict[int, list[int]]:
+        """For each listed frame with modes, the listed frames of its rigid body that have none (a
+        hook's tip beside its shaft): between slices they ride with it, not along their own chord."""
+        model = self.model
+        moded = {m.frame for m in self.plan.modes}
+        listed = [model.names[i] for i in self.given]
+        out: dict[int, list[int]] = {}
+        for f in listed:
+            if f in moded:
+                root = model.rigid_root(f)
+                mates = [model.index[g] for g in listed if g != f and g not in moded and model.rigid_root(g) == root]
+                if mates:
+                    out[model.index[f]] = mates
+        return out
 
     def _slice_pose(self, frame: int, slices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World (R (k, 3, 3), p (k, 3)) of a frame at whole slices."""
