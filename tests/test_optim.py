@@ -168,6 +168,31 @@ def test_the_second_start_guess_holds_tools_as_at_home_and_the_last_grasp_as_bef
     assert np.allclose(second.x0[:n], first.x0[:n])  # the same robot joints
 
 
+def test_a_path_whose_second_start_guess_ran_out_of_time_is_undecided(monkeypatch):
+    """The first start guess fails; when the level's time is gone before the second is solved, the
+    path is undecided (the search tries it again with more time), not infeasible."""
+    from dataclasses import replace
+
+    import lgp_cli.optim.solve as solve
+
+    world, steps = world_and_steps("problem-05.g", THROW)
+    real, calls = solve._solve_level, []
+
+    def first_fails_second_times_out(*args):
+        problem, x, result = real(*args)
+        calls.append(result.level)
+        if result.level != "path":
+            return problem, x, result
+        return problem, x, replace(result, feasible=False, timed_out=len(calls) > 3)
+
+    monkeypatch.setattr(solve, "_solve_level", first_fails_second_times_out)
+    plan = optimize_skeleton(world, "p05", "d", [str(s.decision) for s in steps], [s.geometry for s in steps])
+    assert calls == ["pose", "sequence", "path", "path"]
+    path = plan.levels[-1]
+    assert path.level == "path" and not path.feasible and path.timed_out
+    assert "no time left for the second start guess" in path.status
+
+
 def test_a_slide_stays_on_its_table_at_the_keyframes():
     """Without velocities a struck ball could rise to the gripper at the next keyframe; it slides on
     the table up to the slice where it is grasped, as the path level's sliding rows have it."""

@@ -235,6 +235,9 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
             if again[2].feasible:
                 problem, x, result = again
                 result = replace(result, status=result.status + ", from the second start guess")
+            elif again[2].timed_out:  # the time ran out before the second guess was tried: undecided
+                result = replace(result, timed_out=True, status=result.status + "; no time left for the second "
+                                 "start guess")
             result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])
         plan.timings[level] = time.perf_counter() - t0
         plan.levels.append(result)
