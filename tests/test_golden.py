@@ -58,12 +58,26 @@ def test_an_action_that_does_not_apply_is_bad_input(tmp_path: Path):
 
 
 PUSH = "(grasp baxterR stick) (push stickTip redBall table1) (grasp baxterL redBall)"
+
+
+@pytest.fixture(scope="module")
+def solve_once(tmp_path_factory):
+    """`lgp solve --skeleton` of a scene, solved once per module: tests that read the same plan share it."""
+    cache: dict = {}
+
+    def solve(scene: Path, domain: Path, skeleton: str) -> tuple[object, Path]:
+        key = (str(scene), str(domain), skeleton)
+        if key not in cache:
+            out = tmp_path_factory.mktemp("plan")
+            cache[key] = (run("solve", scene, domain, "--skeleton", skeleton, "-o", out), out)
+        return cache[key]
+
+    return solve
 HIT_SLIDE = "(grasp baxterR stick1) (hitSlide stick1 redBall table1) (grasp baxterL redBall)"
 
 
 @pytest.mark.parametrize("problem_file,skeleton", [("problem-01.g", PUSH), ("problem-04.g", HIT_SLIDE)])
-def test_the_ball_is_brought_feasibly_verified_into_the_left_gripper(tmp_path: Path, problem_file: str,
-                                                                     skeleton: str):
+def test_the_ball_is_brought_feasibly_verified_into_the_left_gripper(solve_once, problem_file: str, skeleton: str):
     """Problem 01 pushed with the hook; problem 04 struck with the straight stick so that it slides
     into reach."""
     import numpy as np
@@ -73,9 +87,8 @@ def test_the_ball_is_brought_feasibly_verified_into_the_left_gripper(tmp_path: P
     from lgp_cli.kin.world import World
     from lgp_cli.lang.scene import load_scene
 
-    out = tmp_path / "plan"
     scene_path = SCENES / "tool_use" / problem_file
-    solved = run("solve", scene_path, DOMAINS / "tool_use.g", "--skeleton", skeleton, "-o", out)
+    solved, out = solve_once(scene_path, DOMAINS / "tool_use.g", skeleton)
     assert solved.exit_code == 0, solved.output
     doc = json.loads((out / "plan.json").read_text())
     assert [lv["level"] for lv in doc["levels"]] == ["pose", "sequence", "path"]
@@ -140,7 +153,7 @@ def test_two_short_sticks_joined_end_to_end_bring_the_ball_into_reach(tmp_path: 
     assert (last["kind"], last["parent"]) == ("stable", "baxterR")
 
 
-def test_the_parts_of_a_held_hook_move_rigidly_between_slices_in_lgp_verify(tmp_path: Path):
+def test_the_parts_of_a_held_hook_move_rigidly_between_slices_in_lgp_verify(solve_once):
     """The hook's tip has no mode of its own (its shaft is grasped): between slices it swings with
     the shaft and the hand, as the optimizer has it, instead of cutting the chord of its own poses."""
     import numpy as np
@@ -150,8 +163,7 @@ def test_the_parts_of_a_held_hook_move_rigidly_between_slices_in_lgp_verify(tmp_
     from lgp_cli.verify.plan_file import read_plan
     from lgp_cli.verify.run import load_world
 
-    out = tmp_path / "p01"
-    solved = run("solve", SCENES / "tool_use" / "problem-01.g", DOMAINS / "tool_use.g", "--skeleton", PUSH, "-o", out)
+    solved, out = solve_once(SCENES / "tool_use" / "problem-01.g", DOMAINS / "tool_use.g", PUSH)
     assert solved.exit_code == 0, solved.output
     plan = read_plan(out / "plan.json")
     ctx = build_context(plan, load_world(SCENES / "tool_use" / "problem-01.g"), 1e-3, 4)

@@ -276,7 +276,7 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         keep = keep | frozenset(missed) | frozenset(problem.watched)
         seconds, iterations = result.seconds, result.iterations
         problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
-        x, result, multipliers = _solve_sharp(problem, level, x, budget, multipliers)
+        x, result, multipliers = _solve_sharp(problem, level, x, budget, multipliers, sharpened=True)
         result = replace(result, seconds=result.seconds + seconds, iterations=result.iterations + iterations)
     else:
         missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
@@ -286,12 +286,15 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
     return problem, x, result
 
 
-def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm):
+def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sharpened: bool = False):
     """`solve_nlp`, and at the path level, where plans are checked against contact normals, once more
-    from a feasible solution with the hits' core boxes sharpened (`_hit_direction`)."""
+    from a feasible solution with the hits' core boxes sharpened (`_hit_direction`). `sharpened`: x0
+    already solves the sharpened rows (a re-solve after the collision re-check), so solve them once."""
+    hits = [t for t in problem.terms if isinstance(t, Impulse)] if level == "path" else []
+    for term in hits if sharpened else ():
+        term.rounding = SHARP_ROUNDING
     x, result, multipliers = solve_nlp(problem.nlp, level, x0, budget(), warm=warm)
-    hits = [t for t in problem.terms if isinstance(t, Impulse)]
-    if level != "path" or not hits or not result.feasible:
+    if not hits or sharpened or not result.feasible:
         return x, result, multipliers
     for term in hits:
         term.rounding = SHARP_ROUNDING
