@@ -133,6 +133,10 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
 @click.option("--quiet", "-q", is_flag=True, help="Search: no progress lines.")
 @click.option("--workers", type=click.IntRange(1), default=None,
               help="Search: bounds computed in parallel processes [default: the number of cores].")
+@click.option("--deterministic", is_flag=True,
+              help="Search: apply every bound in submission order, path bounds too: the same bounds in the same "
+                   "order on every run with this worker count, unless one reaches its time limit (slower: the "
+                   "workers wait for path bounds).")
 @click.option("--output", "-o", "outdir", type=click.Path(file_okay=False), default=None,
               help="Folder for plan.json, plan.txt and replay.html [default: lgp-out/SCENE-NAME].")
 @click.option("--level", type=click.Choice(LEVELS), default="path", show_default=True,
@@ -151,7 +155,8 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
 @click.option("--polish/--no-polish", default=False, show_default=True,
               help="Refine each feasible level with IPOPT (kept only if it stays feasible and costs less).")
 def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, time_limit: float, solutions: int,
-          quiet: bool, workers: int | None, outdir: str | None, level: str, collisions: str, steps: int,
+          quiet: bool, workers: int | None, deterministic: bool, outdir: str | None, level: str, collisions: str,
+          steps: int,
           durations: tuple[str, ...], friction: float, tolerance: float, max_seconds: float, polish: bool) -> None:
     """Find and optimize plans: with --skeleton, that skeleton level by level (plan.json, plan.txt,
     replay.html in OUTDIR); without, a multi-bound tree search (OUTDIR/sol-K/..., summary.json,
@@ -189,7 +194,7 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
         import os
 
         _search(problem, scene, domain, target, settings, options, max_depth, time_limit, solutions, quiet,
-                workers or os.cpu_count() or 1)
+                workers or os.cpu_count() or 1, deterministic)
         return
     try:
         steps_taken = follow(problem.logic, problem.start, parse_decisions(skeleton_text))
@@ -219,7 +224,7 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
 
 
 def _search(problem: Problem, scene: str, domain: str, target, settings, options, max_depth: int,
-            time_limit: float, wanted: int, quiet: bool, workers: int) -> None:
+            time_limit: float, wanted: int, quiet: bool, workers: int, deterministic: bool = False) -> None:
     """`lgp solve` without a skeleton: run the tree search and write what it found."""
     from .kin.world import World
     from .output.write import write_plan
@@ -234,7 +239,8 @@ def _search(problem: Problem, scene: str, domain: str, target, settings, options
 
     search = Search(problem.logic, problem.start, world, scene, domain,
                     SearchOptions(max_depth=max_depth, time_limit=time_limit, solutions=wanted, settings=settings,
-                                  solver=options, workers=workers), progress=None if quiet else progress)
+                                  solver=options, workers=workers, ordered=deterministic),
+                    progress=None if quiet else progress)
     result = search.run()
     if interactive and not quiet:
         click.echo("", err=True)

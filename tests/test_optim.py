@@ -193,6 +193,34 @@ def test_a_path_whose_second_start_guess_ran_out_of_time_is_undecided(monkeypatc
     assert "no time left for the second start guess" in path.status
 
 
+@pytest.mark.parametrize("problem_file, skeleton, order", [
+    ("problem-05.g", THROW, [True, False]),
+    ("problem-01.g", "(grasp baxterR stick) (hitSlide stickTip redBall table1) (grasp baxterL redBall)", [False, True]),
+])
+def test_a_path_with_a_hit_starts_from_the_grasped_tool_and_others_from_tools_held_as_at_home(
+        monkeypatch, problem_file: str, skeleton: str, order: list):
+    """A hit's blow is one slice, so its path starts with the tool where the coarser level grasped
+    it; every other path starts with tools held as at home, and each tries the other guess second."""
+    from dataclasses import replace
+
+    import lgp_cli.optim.solve as solve
+
+    world, steps = world_and_steps(problem_file, skeleton)
+    real, guesses = solve._solve_level, []
+
+    def path_fails(world, entries, names, level, settings, options, start_guess, budget):
+        if level != "path":
+            return real(world, entries, names, level, settings, options, start_guess, budget)
+        guesses.append(start_guess.keywords.get("held_as_at_home", False))
+        problem, x, result = real(world, entries, names, "sequence", settings, options, None, budget)
+        return problem, x, replace(result, level="path", feasible=False)
+
+    monkeypatch.setattr(solve, "_solve_level", path_fails)
+    plan = optimize_skeleton(world, "p", "d", [str(s.decision) for s in steps], [s.geometry for s in steps],
+                             build_up=True)
+    assert plan.levels[1].feasible and guesses == order
+
+
 def test_a_slide_stays_on_its_table_at_the_keyframes():
     """Without velocities a struck ball could rise to the gripper at the next keyframe; it slides on
     the table up to the slice where it is grasped, as the path level's sliding rows have it."""
@@ -375,16 +403,20 @@ def test_a_bound_tolerance_loosens_the_keyframe_levels_only(throw_setup):
     assert not results["path"].feasible and results["path"].tolerance == v / 2
 
 
+@pytest.mark.parametrize("problem_file, skeleton, flight", [("problem-04.g", HIT_SLIDE, False),
+                                                           ("problem-05.g", HIT, True)])
 @pytest.mark.parametrize("level", ["pose", "sequence"])
-def test_hit_direction_rows_match_finite_differences(level: str):
+def test_hit_direction_rows_match_finite_differences(level: str, problem_file: str, skeleton: str, flight: bool):
     from lgp_cli.optim.features import HitDirection
 
-    world, steps = world_and_steps("problem-04.g", HIT_SLIDE)
+    world, steps = world_and_steps(problem_file, skeleton)
     entries = build_skeleton([s.geometry for s in steps])
     problem = build_problem(world, entries, [s.decision.rule for s in steps], level, Settings(collisions="off"))
     layout = problem.layout
     terms = [t for t in problem.terms if isinstance(t, HitDirection)]
     assert sorted(t.kind for t in terms) == ["eq", "ineq"]
+    assert all((t.flight_time > 0) == flight for t in terms)
+    assert sorted(t.rows for t in terms) == ([1, 3] if flight else [1, 1])
     x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
     for term in terms:
         assert_jacobian_matches_finite_differences(lambda y, t=term: _term_dense(t, layout, y), x, term)
@@ -525,3 +557,27 @@ def test_a_push_exempts_the_tools_tip_and_not_its_shaft():
     pushing = range(grid.keyframes[1], grid.keyframes[2])
     assert all(frozenset(("stickTip", "redBall")) in intended[s] for s in pushing)
     assert not any(frozenset(("stick", "redBall")) in intended[s] for s in range(grid.T))
+
+
+def test_a_ball_hit_into_flight_leaves_along_its_launch_velocity_at_the_keyframes():
+    """Caught 1.5 s after the hit, the ball must be launched upwards (v0 = Δp/T − g T/2): the pose
+    level's hit direction is that launch velocity's, not the displacement's, so a blow from the side
+    cannot pass for one the path level could realize."""
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.features import HitDirection, _hit_direction
+    from lgp_cli.optim.nlp import solve_nlp
+
+    hit = "(grasp baxterR stick) (hit stickTip redBall) (grasp baxterL redBall)"
+    world, steps = world_and_steps("problem-01.g", hit)
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "pose", Settings(collisions="off"))
+    x, result, _ = solve_nlp(problem.nlp, "pose", problem.layout.x0, SolverOptions())
+    assert result.feasible
+    term = next(t for t in problem.terms if isinstance(t, HitDirection))
+    pk = PathKinematics(problem.layout, x)
+    T = problem.grid.times[term.e] - problem.grid.times[term.s]
+    assert T == pytest.approx(1.5)
+    launch = (pk.pos("redBall", term.e) - pk.pos("redBall", term.s)) / T + np.array([0.0, 0.0, 9.81 * T / 2])
+    u, _ = _hit_direction(pk, term.frames, term.s, term.core, term.rounding)
+    assert u @ launch / np.linalg.norm(launch) > 1 - 1e-4
+    assert u[2] > 0.7  # struck from below

@@ -34,6 +34,9 @@ class AulaOptions:
     stall_mu: float = 1e6  # once the penalty is this large, ...
     stall_ratio: float = 0.7  # ... outer steps that leave the violation above this factor of its best,
     stall_rounds: int = 6  # this many in a row, end the solve: the constraints cannot be met
+    reversal_damping: float = 1.0  # a step that turns back on the last one multiplies the damping by this:
+    # a zigzag across a kink (an inequality that turns active and inactive) then shortens its steps
+    damping_cap: float = 1e2  # the damping each outer round starts from, at most
 
 
 @dataclass
@@ -98,7 +101,8 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
     max_eq = max_ineq = np.inf
     stalled, best = 0, np.inf
     for _ in range(options.outer):
-        damping = min(damping, 1e2)  # a new λ and μ: forget how hard the last problem was
+        damping = min(damping, options.damping_cap)  # a new λ and μ: forget how hard the last problem was
+        last = None
         for _ in range(options.inner):
             r, J, f = _stacked(nlp, x, lam_h, lam_g, mu)
             grad = J.T @ r
@@ -118,6 +122,9 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
                 if gain > 0:
                     accepted = True
                     damping = max(damping * max(1.0 / 3.0, 1.0 - (2.0 * gain - 1.0) ** 3), 1e-6)
+                    if last is not None and float(d @ last) < -0.5 * float(np.linalg.norm(d) * np.linalg.norm(last)):
+                        damping *= options.reversal_damping
+                    last = d
                     break
                 damping *= grow
                 grow *= 2.0

@@ -262,7 +262,7 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
     if grid.order == 2:
         terms.extend(_physics(world, entries, grid, modes, settings))
     else:
-        terms.extend(_hit_directions(world, entries, grid, modes))
+        terms.extend(_hit_directions(world, entries, grid, modes, settings))
         terms.extend(_slides_on_tables(world, grid, modes, pinned))
     terms.extend(no_jumps)
     collision_terms = _collisions(world, layout, modes, entries, grid, settings, level, keep_pairs)
@@ -366,6 +366,10 @@ def _mass(world: World, frame: str) -> float:
     return f.mass or world.scene.frames[frame].mass or DEFAULT_MASS
 
 
+def _gravity(settings: Settings) -> np.ndarray:
+    return np.array([0.0, 0.0, -settings.gravity]) if settings.gravity != 9.81 else GRAVITY
+
+
 def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePlan,
              settings: Settings) -> list[Term]:
     out: list[Term] = []
@@ -381,7 +385,7 @@ def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: 
                 impulse = Impulse("impulse", "eq", e.frames, (s,) * (4 if planar else 6), times=grid.times,
                                   masses=masses, s=s, core=_core(world, e.frames[0]), planar=planar)
                 out.extend((impulse, ImpulseSign("impulse sign", "ineq", e.frames, (s,), impulse=impulse)))
-    gravity = np.array([0.0, 0.0, -settings.gravity]) if settings.gravity != 9.81 else GRAVITY
+    gravity = _gravity(settings)
     for seg in modes.segments:
         if seg.kind not in DYNAMIC_KINDS:
             continue
@@ -396,10 +400,12 @@ def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: 
     return out
 
 
-def _hit_directions(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePlan) -> list[Term]:
+def _hit_directions(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePlan,
+                    settings: Settings) -> list[Term]:
     """At levels without velocities, a struck object's next keyframe lies in the direction it was hit,
     so that the path level's impulse finds a contact it can push through."""
     out: list[Term] = []
+    gravity = _gravity(settings)
     for e in entries:
         s = grid.slice_of(e.start)
         if e.symbol != "impulse" or s < 0:
@@ -410,7 +416,10 @@ def _hit_directions(world: World, entries: list[SkeletonEntry], grid: TimeGrid, 
         end = min(seg.end + 1, grid.T - 1)
         if end > s:
             core = _core(world, e.frames[0])
-            out.extend(HitDirection(f"hit direction{suffix}", kind, e.frames, (s,), s=s, e=end, core=core)
+            flight = float(grid.times[end] - grid.times[s]) if seg.kind == "dynamic" else 0.0
+            rows = {"eq": 3 if flight else 1, "ineq": 1}
+            out.extend(HitDirection(f"hit direction{suffix}", kind, e.frames, (s,) * rows[kind], s=s, e=end,
+                                    core=core, flight_time=flight, gravity=gravity)
                        for kind, suffix in (("eq", ""), ("ineq", " sign")))
     return out
 

@@ -444,36 +444,48 @@ def _hit_direction(pk: PathKinematics, frames: tuple[str, ...], s: int,
 @dataclass(repr=False)
 class HitDirection(Term):
     """Where the keyframe levels have no velocities: a resting B struck by A at slice s leaves along
-    the contact direction u, so its horizontal displacement d = p_B(e) − p_B(s) to slice e (where its
-    flight or slide ends) points along u's horizontal part. Kind "eq" is the row u_x d_y − u_y d_x = 0
-    [m] and kind "ineq" the row `lean` |d|_ε − u_xy · d <= 0 with |d|_ε = √(|d|² + ε²), which also
-    keeps the blow from coming from above or below (a vertical u would meet the first row trivially)
-    and asks for a displacement of about ε at least. Both are smooth in d, also where B has not moved
-    yet (a start guess), which a unit direction d/|d| is not. Exact for free flight and for sliding
-    under Coulomb friction, neither of which turns a body sideways."""
+    the contact direction u. For a slide (`flight_time` 0), B's horizontal displacement d = p_B(e) −
+    p_B(s) to slice e (where the slide ends) points along u's horizontal part: kind "eq" is the row
+    u_x d_y − u_y d_x = 0 [m] and kind "ineq" the row `lean` |d|_ε − u_xy · d <= 0 with |d|_ε =
+    √(|d|² + ε²), which also keeps the blow from coming from above or below (a vertical u would meet
+    the first row trivially) and asks for a displacement of about ε at least. For a flight of
+    `flight_time` T from s to e, d is the launch velocity (p_B(e) − p_B(s))/T − g T/2 [m/s] that the
+    parabola needs, and the rows are 3-D: u × d = 0 (3 rows) and `lean` |d|_ε − u · d <= 0, so a
+    ball caught a second and a half later must have been struck from below. All rows are smooth in
+    d, also where B has not moved yet (a start guess), which a unit direction d/|d| is not. Exact for
+    free flight and for sliding under Coulomb friction, neither of which turns a body sideways."""
 
     s: int = 0
     e: int = 0
     core: tuple = (np.zeros(3), np.zeros(3))  # as in Impulse
     rounding: float = CORE_ROUNDING
-    lean: float = 0.7  # least horizontal part of u along the travel direction (cos 45°)
-    epsilon: float = 1e-3  # [m]
+    lean: float = 0.7  # least part of u along the travel direction (cos 45°)
+    epsilon: float = 1e-3  # [m] or [m/s]
+    flight_time: float = 0.0  # [s] from s to e when B flies; 0: B slides
+    gravity: np.ndarray = field(default_factory=lambda: GRAVITY.copy())
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         b = self.frames[1]
         u, du = _hit_direction(pk, self.frames, self.s, self.core, self.rounding)
-        d = (pk.pos(b, self.e) - pk.pos(b, self.s))[:2]
+        T = self.flight_time
+        keep = np.ones(3) if T > 0 else np.array([1.0, 1.0, 0.0])  # a slide: horizontal parts only
+        per = 1.0 / T if T > 0 else 1.0  # d d / d p_B(e)
+        d = (pk.pos(b, self.e) - pk.pos(b, self.s)) * per * keep
+        if T > 0:
+            d = d - 0.5 * T * self.gravity
+        uu = u * keep
         if self.kind == "eq":
-            value = u[0] * d[1] - u[1] * d[0]
-            du_row, dd_row = np.array([d[1], -d[0]]), np.array([-u[1], u[0]])
+            value, by_u, by_d = np.cross(uu, d), -_skew(d), _skew(uu)
+            if T <= 0:  # only the vertical component of u_xy × d_xy is not zero
+                value, by_u, by_d = value[2:], by_u[2:], by_d[2:]
         else:
             length = float(np.sqrt(d @ d + self.epsilon ** 2))
-            value = self.lean * length - u[:2] @ d
-            du_row, dd_row = -d, self.lean * d / length - u[:2]
-        blocks = [(0, pk.columns(self.s), self.scale * (du_row @ du[:2] - dd_row @ pk.jpos(b, self.s)[:2])[None])]
+            value, by_u, by_d = np.array([self.lean * length - uu @ d]), -d[None], (self.lean * d / length - uu)[None]
+        by_u, by_d = by_u * keep, by_d * (keep * per)
+        blocks = [(0, pk.columns(self.s), self.scale * (by_u @ du - by_d @ pk.jpos(b, self.s)))]
         if pk.jpos(b, self.e) is not None:
-            blocks.append((0, pk.columns(self.e), self.scale * (dd_row @ pk.jpos(b, self.e)[:2])[None]))
-        return self.scale * np.array([value]), blocks
+            blocks.append((0, pk.columns(self.e), self.scale * (by_d @ pk.jpos(b, self.e))))
+        return self.scale * value, blocks
 
 
 @dataclass(repr=False)

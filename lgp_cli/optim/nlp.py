@@ -241,6 +241,12 @@ class SolverOptions:
     # violation (the search's bounds, which only prune and seed the path level); the path level keeps `tolerance`
 
 
+# Keyframe problems are small and often infeasible (the search's bounds): there the augmented
+# Lagrangian damps zigzags and starts each round lightly damped, which finds their local minima in a
+# third of the steps. The path level, tuned on its own, keeps the defaults.
+KEYFRAME_AULA = {"reversal_damping": 10.0, "damping_cap": 1.0, "stall_mu": 1e4, "stall_rounds": 3}
+
+
 def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
               warm: Multipliers | None = None) -> tuple[np.ndarray, LevelResult, Multipliers]:
     """Augmented-Lagrangian Gauss–Newton from x0 (robust; `warm` continues from an earlier solve's
@@ -249,7 +255,9 @@ def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
     from .aula import AulaOptions, solve_aula
 
     accept = options.bound_tolerance if options.bound_tolerance and level != "path" else options.tolerance
-    first = solve_aula(nlp, x0, AulaOptions(tolerance=accept * 0.1, max_seconds=options.max_seconds), warm)
+    keyframes = {} if level == "path" else KEYFRAME_AULA
+    first = solve_aula(nlp, x0, AulaOptions(tolerance=accept * 0.1, max_seconds=options.max_seconds, **keyframes),
+                       warm)
     max_eq, max_ineq, worst = nlp.violations(first.x)
     feasible = max_eq <= accept and max_ineq <= accept
     timed_out = first.timed_out and not feasible

@@ -226,11 +226,14 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
             plan.timings[level] = earlier.timings.get(level, 0.0)
             continue
         budget = partial(_remaining, options, t0 + options.max_seconds)  # the level's stages share its time
+        home_first = level == "path" and prev is not None and not any(e.symbol == "impulse" for e in entries)
+        if home_first:
+            start_guess = partial(transfer, *prev, held_as_at_home=True)
         problem, x, result = _solve_level(world, entries, names, level, settings, options, start_guess, budget)
         if level == "path" and prev is not None and not result.feasible and not result.timed_out:
-            # a second start guess: held tools as the grasp holds them at home (`transfer`)
+            # the other start guess (`transfer`): tools held as the grasp holds them at home, or as before
             again = _solve_level(world, entries, names, level, settings, options,
-                                 partial(transfer, *prev, held_as_at_home=True), budget)
+                                 partial(transfer, *prev, held_as_at_home=not home_first), budget)
             spent = (result.seconds, result.iterations)
             if again[2].feasible:
                 problem, x, result = again
@@ -250,6 +253,9 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
     return plan
 
 
+HARD_STAGE_MU = 1e4  # the penalty the hard collision stage continues from, at most
+
+
 def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], level: str, settings: Settings,
                  options: SolverOptions, start_guess, budget) -> tuple[Problem, np.ndarray, LevelResult]:
     """One level from a start guess: at the path level first with collisions as a penalty, to a
@@ -261,8 +267,9 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
                              x_init=start_guess)
         loose = replace(budget(), tolerance=10 * options.tolerance)
         x, result, warm = solve_nlp(soft.nlp, level, soft.layout.x0, loose)
-        if result.feasible:
+        if result.feasible:  # the hard rows start unpenalized: a large μ on them makes the first steps stall
             start_guess, spent = x, (result.seconds, result.iterations)
+            warm = replace(warm, mu=min(warm.mu, HARD_STAGE_MU))
         else:
             warm = None
     problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
@@ -291,13 +298,14 @@ def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sha
     from a feasible solution with the hits' core boxes sharpened (`_hit_direction`). `sharpened`: x0
     already solves the sharpened rows (a re-solve after the collision re-check), so solve them once."""
     hits = [t for t in problem.terms if isinstance(t, Impulse)] if level == "path" else []
+    sharp_rounding = min(SHARP_ROUNDING, 0.1 * budget().tolerance)  # its error in u stays below the tolerance
     for term in hits if sharpened else ():
-        term.rounding = SHARP_ROUNDING
+        term.rounding = sharp_rounding
     x, result, multipliers = solve_nlp(problem.nlp, level, x0, budget(), warm=warm)
     if not hits or sharpened or not result.feasible:
         return x, result, multipliers
     for term in hits:
-        term.rounding = SHARP_ROUNDING
+        term.rounding = sharp_rounding
     problem.nlp.forget()
     x, sharp, multipliers = solve_nlp(problem.nlp, level, x, budget(), warm=multipliers)
     return x, replace(sharp, seconds=sharp.seconds + result.seconds, iterations=sharp.iterations + result.iterations), \

@@ -3,9 +3,10 @@ pose bounds along the prefixes of goal skeletons, then the sequence and path lev
 promising goal nodes. An infeasible bound rules out the node's subtree and, through a learned
 (INFEASIBLE decision) fact, the same decision elsewhere below the point where its object last moved.
 
-Bounds are cached per skeleton prefix and computed in parallel worker processes (`workers`); results
-are applied in submission order and queues are ordered by cost, then creation order, so the search is
-deterministic for a given worker count.
+Bounds are cached per skeleton prefix and computed in parallel worker processes (`workers`). Pose and
+sequence results are applied in submission order and queues are ordered by cost, then creation order;
+path results are applied as they finish, or with `ordered` in submission order too, which makes the
+search deterministic for a given worker count (as long as no bound reaches its time limit).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from ..optim.solve import optimize_skeleton
 from .tree import Node
 
 EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
-TASKS_PER_WORKER = 4  # bounds submitted ahead per worker process
+TASKS_PER_WORKER = 2  # bounds submitted ahead per worker process
 BOUND_TOLERANCE = 10  # pose and sequence bounds hold up to this many times the tolerance (a local solve
 # that stalls a millimetre short is no proof); a solution is still judged at the tolerance, at the path level
 PREFIX_WORTH = 3  # a failed goal's prefix gets its own pose bound if it has this many undecided goals below
@@ -42,6 +43,7 @@ class SearchOptions:
     workers: int = 1  # bound computations in parallel processes (1: in this process)
     path_budget: float = 15.0  # [s] a path bound's first time limit; one that runs out is tried again
     # later with three times as long, up to solver.max_seconds, after the candidates not yet tried
+    ordered: bool = False  # apply path bounds in submission order too (workers then wait for them)
 
 
 @dataclass
@@ -253,8 +255,10 @@ class Search:
 
     def _apply(self, node: Node, levels: tuple[str, ...], plan: Plan) -> None:
         self.cache[(node.skeleton(), levels[-1])] = plan
+        now = time.perf_counter() - self._start
         for result in plan.levels:
             node.results.setdefault(result.level, result)
+            node.known_after.setdefault(result.level, now)
         level = levels[-1]
         result = plan.levels[-1]
         ok = result.feasible and result.level == level
@@ -271,6 +275,7 @@ class Search:
             self._attempts[node.id] = self._attempts.get(node.id, 0) + 1  # again, later, longer
             del self.cache[(node.skeleton(), level)]
             node.results.pop(level, None)
+            node.known_after.pop(level, None)
             heapq.heappush(self._path, (self._attempts[node.id], plan.levels[-2].cost, node.id, node))
         elif not ok and level == "pose" and node.terminal and self._pose_target(node) is not None:
             self._goal_failed[node.id] = result  # ruled out once its prefixes are decided (_next_task)
@@ -280,6 +285,7 @@ class Search:
             if node.terminal:
                 for n in node.path()[:-1]:  # the goal's solution restricted to a prefix solves it
                     n.results.setdefault(level, replace(result, status=f"implied by goal node {node.id}"))
+                    n.known_after.setdefault(level, now)
                 heapq.heappush(self._seq, (result.cost, node.id, node))
         elif level == "sequence":
             heapq.heappush(self._path, (0, result.cost, node.id, node))
@@ -294,7 +300,8 @@ class Search:
 
             pool = ProcessPoolExecutor(self.options.workers, initializer=_worker_start,
                                        initargs=(self.scene_path, self.domain_path, self.options))
-        inflight: deque = deque()
+        inflight: deque = deque()  # pose and sequence bounds (and, `ordered`, path bounds): applied in order
+        paths: list = []  # path bounds in their own slots, applied as they finish
         last_report, exhausted = 0.0, False
         try:
             while len(self.solutions) < self.options.solutions:
@@ -309,28 +316,20 @@ class Search:
                         self._expand_node(node)
                         worked = True
                         expanded += 1
-                # several tasks per worker in flight: results are applied in submission order, and a
-                # long bound at the head must not leave the other workers idle meanwhile
-                while len(inflight) < max(self.options.workers, 1) * (TASKS_PER_WORKER if pool else 1):
-                    paths = sum(1 for _, levels, _ in inflight if levels[-1] == "path")
-                    task = self._next_task(allow_path=paths < max(self.options.workers // 2, 1))
-                    if task is None:
-                        break
-                    node, levels = task
-                    self._busy.add(node.id)
-                    cached = self.cache.get((node.skeleton(), levels[-1]))
-                    solver = self._solver_for(node, levels)
-                    if cached is not None or pool is None:
-                        inflight.append((node, levels, cached or self._bound(node, levels, solver)))
-                    else:
-                        inflight.append((node, levels, pool.submit(_worker_bound, node.skeleton(), levels,
-                                                                   self._earlier(node, levels), solver,
-                                                                   self._prefix(node, levels))))
-                if inflight:  # results are applied in submission order: deterministic per worker count
-                    node, levels, outcome = inflight.popleft()
-                    plan = outcome if isinstance(outcome, Plan) else outcome.result()
-                    self._busy.discard(node.id)
-                    self._apply(node, levels, plan)
+                self._submit(pool, inflight, paths)
+                for entry in [e for e in paths if not isinstance(e[2], Plan) and e[2].done()] if pool else []:
+                    paths.remove(entry)
+                    self._finish(*entry)
+                    worked = True
+                if inflight and (pool is None or isinstance(inflight[0][2], Plan) or inflight[0][2].done()
+                                 or not paths):
+                    self._finish(*inflight.popleft())  # in submission order: deterministic per worker count
+                    worked = True
+                elif paths and not worked:  # wait for whichever bound finishes first
+                    from concurrent.futures import FIRST_COMPLETED, wait
+
+                    wait([e[2] for e in (*list(inflight)[:1], *paths) if not isinstance(e[2], Plan)], timeout=1.0,
+                         return_when=FIRST_COMPLETED)
                     worked = True
                 if self.progress is not None and (now - last_report > 1.0 or not worked):
                     self.progress(self.stats.line(len(self.solutions), self.best_cost()))
@@ -340,9 +339,41 @@ class Search:
                     break
         finally:
             if pool is not None:
-                pool.shutdown(wait=False, cancel_futures=True)
+                _stop(pool)
         self.stats.seconds = time.perf_counter() - self._start
         return SearchResult(self.root, sorted(self.solutions, key=lambda s: s.plan.cost), self.stats, exhausted)
+
+    def _submit(self, pool, inflight: deque, paths: list) -> None:
+        """Keep the workers busy: several bounds per worker in flight, path bounds on half of the
+        workers at most while other bounds wait (they take longest, and the others keep exploring),
+        on all of them when nothing else is left. Unless `ordered`, a path bound does not hold up the
+        results behind it: it runs in its own slot."""
+        workers = max(self.options.workers, 1)
+        ordered = self.options.ordered or pool is None
+        while len(inflight) < workers * (TASKS_PER_WORKER if pool else 1):
+            running = len(paths) + sum(1 for _, levels, _ in inflight if levels[-1] == "path")
+            task = self._next_task(allow_path=running < max(workers // 2, 1))
+            if task is None and running < workers and not inflight:
+                task = self._next_task(allow_path=True)
+            if task is None:
+                break
+            node, levels = task
+            self._busy.add(node.id)
+            cached = self.cache.get((node.skeleton(), levels[-1]))
+            solver = self._solver_for(node, levels)
+            if cached is not None or pool is None:
+                outcome = cached or self._bound(node, levels, solver)
+            else:
+                outcome = pool.submit(_worker_bound, node.skeleton(), levels, self._earlier(node, levels), solver,
+                                      self._prefix(node, levels))
+            (inflight if ordered or levels[-1] != "path" else paths).append((node, levels, outcome))
+            if pool is None:
+                return  # computed already: apply it before choosing the next one
+
+    def _finish(self, node: Node, levels: tuple[str, ...], outcome) -> None:
+        plan = outcome if isinstance(outcome, Plan) else outcome.result()
+        self._busy.discard(node.id)
+        self._apply(node, levels, plan)
 
     def best_cost(self) -> float | None:
         return min((s.plan.cost for s in self.solutions), default=None)
@@ -363,6 +394,16 @@ def _open_goals(node: Node, enough: int) -> int:
         count += n.terminal and "pose" not in n.results
         stack.extend(n.children)
     return count
+
+
+def _stop(pool) -> None:
+    """Shut the pool down without waiting for the bounds still running: their results are no
+    longer wanted, and a path bound can take a minute (the executor has no public call that ends
+    running workers before Python 3.14; its process table reaches them)."""
+    running = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in running:
+        process.terminate()
 
 
 # -- worker processes: each loads the problem once (a per-process context set by the initializer) ----

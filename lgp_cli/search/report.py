@@ -22,7 +22,7 @@ def _node_record(node: Node) -> dict:
         "why": node.why or None,
         "bounds": {lv: {"feasible": r.feasible, "cost": r.cost if r.cost == r.cost and abs(r.cost) != float("inf")
                         else None, "max_eq": r.max_eq, "max_ineq": r.max_ineq, "seconds": r.seconds,
-                        "status": r.status}
+                        "status": r.status, "known_after": node.known_after.get(lv)}
                    for lv, r in node.results.items()},
     }
 

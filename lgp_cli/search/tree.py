@@ -20,6 +20,7 @@ class Node:
     infeasible: bool = False
     why: str = ""  # the first reason this node (or an ancestor) was ruled out
     results: dict[str, LevelResult] = field(default_factory=dict)
+    known_after: dict[str, float] = field(default_factory=dict)  # level -> [s] since the search began
 
     @property
     def terminal(self) -> bool:
