@@ -150,3 +150,34 @@ def test_a_path_bound_out_of_time_is_undecided_and_tried_again_longer():
     assert result.solutions and result.stats.retried >= 1
     (solution,) = result.solutions
     assert solution.plan.levels[-1].feasible and not solution.node.infeasible
+
+
+def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_tried():
+    """A failed path bound of a hit into flight sends the other hits of the same rules behind the
+    throw, though they bound cheaper at the sequence level; among equals the cheaper goes first."""
+    from lgp_cli.optim.result import Plan
+
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
+
+    def goal(*decisions):
+        node = search.root
+        for decision in decisions:
+            search._expand_node(node)
+            node = next(c for c in node.children if c.decision == decision)
+        return node
+
+    land = "(place3 blueBall bucket)"
+    hit_right = goal("(grasp baxterR stick)", "(hit stick blueBall)", land)
+    hit_left = goal("(grasp baxterL stick)", "(hit stick blueBall)", land)
+    throw = goal("(grasp baxterL blueBall)", "(throw baxterL blueBall)", land)
+    search._path = [(3.0, throw), (2.0, hit_left), (1.0, hit_right)]
+    levels = ("pose", "sequence", "path")
+    assert search._pop_path() == (hit_right, levels)
+    ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
+    failed = LevelResult("path", False, "constraints remain violated", 9.0, 0.2, 0.0, 100, 5.0, 1e-3)
+    search._apply(hit_right, levels, Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, failed]))
+    assert hit_right.infeasible
+    assert search._pop_path() == (throw, levels)
+    assert search._pop_path() == (hit_left, levels)

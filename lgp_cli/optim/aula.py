@@ -31,7 +31,7 @@ class AulaOptions:
     max_step: float = 0.2  # [rad, m] largest step (infinity norm), as the reference uses
     step_tolerance: float = 1e-3  # [rad, m] an inner loop ends below this step; λ is updated then
     max_seconds: float = 30.0
-    stall_mu: float = 1e6  # once the penalty is this large, ...
+    stall_mu: float = 1e4  # once the penalty is this large, ...
     stall_ratio: float = 0.7  # ... outer steps that leave the violation above this factor of its best,
     stall_rounds: int = 6  # this many in a row, end the solve: the constraints cannot be met
     reversal_damping: float = 1.0  # a step that turns back on the last one multiplies the damping by this:

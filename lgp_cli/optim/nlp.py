@@ -244,7 +244,7 @@ class SolverOptions:
 # Keyframe problems are small and often infeasible (the search's bounds): there the augmented
 # Lagrangian damps zigzags and starts each round lightly damped, which finds their local minima in a
 # third of the steps. The path level, tuned on its own, keeps the defaults.
-KEYFRAME_AULA = {"reversal_damping": 10.0, "damping_cap": 1.0, "stall_mu": 1e4, "stall_rounds": 3}
+KEYFRAME_AULA = {"reversal_damping": 10.0, "damping_cap": 1.0, "stall_rounds": 3}
 
 
 def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,

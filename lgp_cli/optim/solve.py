@@ -234,15 +234,17 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
             # the other start guess (`transfer`): tools held as the grasp holds them at home, or as before
             again = _solve_level(world, entries, names, level, settings, options,
                                  partial(transfer, *prev, held_as_at_home=not home_first), budget)
-            spent = (result.seconds, result.iterations)
+            iterations = result.iterations + again[2].iterations
             if again[2].feasible:
                 problem, x, result = again
                 result = replace(result, status=result.status + ", from the second start guess")
             elif again[2].timed_out:  # the time ran out before the second guess was tried: undecided
                 result = replace(result, timed_out=True, status=result.status + "; no time left for the second "
                                  "start guess")
-            result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])
+            result = replace(result, iterations=iterations)
         plan.timings[level] = time.perf_counter() - t0
+        if level == "path":  # its stages, start guesses and collision re-checks: the level's wall time
+            result = replace(result, seconds=plan.timings[level])
         plan.levels.append(result)
         plan.solutions[level] = x
         plan.trajectory = _with_events(trajectory_of(world, problem, x), entries, problem)
@@ -260,18 +262,20 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
                  options: SolverOptions, start_guess, budget) -> tuple[Problem, np.ndarray, LevelResult]:
     """One level from a start guess: at the path level first with collisions as a penalty, to a
     loose tolerance (a start guess that cuts through things is a poor place to meet hard
-    inequalities), then hard from there, continuing the multipliers; then the collision re-check."""
+    inequalities), then, if that relaxation succeeds, hard from there, continuing the multipliers;
+    then the collision re-check."""
     warm, spent = None, (0.0, 0)
     if level == "path" and hard_collisions(settings, level):
         soft = build_problem(world, entries, names, level, replace(settings, collisions="penalty"),
                              x_init=start_guess)
         loose = replace(budget(), tolerance=10 * options.tolerance)
         x, result, warm = solve_nlp(soft.nlp, level, soft.layout.x0, loose)
-        if result.feasible:  # the hard rows start unpenalized: a large μ on them makes the first steps stall
-            start_guess, spent = x, (result.seconds, result.iterations)
-            warm = replace(warm, mu=min(warm.mu, HARD_STAGE_MU))
-        else:
-            warm = None
+        if not result.feasible:  # a relaxation of the hard stage: where it fails, so would the hard one
+            return soft, x, replace(result, tolerance=options.tolerance,
+                                    status=result.status + " (collisions as a penalty, at ten times the tolerance)")
+        # the hard rows start unpenalized: a large μ on them makes the first steps stall
+        start_guess, spent = x, (result.seconds, result.iterations)
+        warm = replace(warm, mu=min(warm.mu, HARD_STAGE_MU))
     problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
     x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0, budget, warm)
     result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])

@@ -97,7 +97,8 @@ class Search:
         self._goal_failed: dict[int, LevelResult] = {}  # goal id -> its own failed pose bound
         self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
-        self._path: list = []  # (attempt, sequence cost, id, node)
+        self._path: list[tuple[float, Node]] = []  # (sequence cost, node): path candidates (`_pop_path`)
+        self._pattern_failures: Counter = Counter()  # rules of a skeleton -> its path bounds that failed
         self._attempts: dict[int, int] = {}  # node id -> path bounds that ran out of time
         self._start = 0.0
 
@@ -200,12 +201,11 @@ class Search:
     # -- the loop ------------------------------------------------------------------------
     def _next_task(self, allow_path: bool = True) -> tuple[Node, tuple[str, ...]] | None:
         """The next bound to compute: the cheapest sequence candidate (cheap, and its cost ranks the
-        path candidates), then the cheapest path candidate not yet tried, then pose bounds of goal
+        path candidates), then the best path candidate not yet tried (`_pop_path`), then pose bounds of goal
         skeletons (`_pose_target`), and last path candidates that ran out of time before. Nodes already
         being computed wait. Path bounds only when `allow_path` (they take longest: half the workers
         at most, so the others keep exploring)."""
-        seq, path = ("pose", "sequence"), ("pose", "sequence", "path")
-        task = self._pop(self._seq, seq) or (self._pop(self._path, path, first_try=True) if allow_path else None)
+        task = self._pop(self._seq, ("pose", "sequence")) or (self._pop_path(first_try=True) if allow_path else None)
         if task is not None:
             return task
         for node in list(self._pose):
@@ -222,7 +222,7 @@ class Search:
                     node.infeasible, node.why = True, _reason(result)
             elif target.id not in self._busy:
                 return target, ("pose",)
-        return self._pop(self._path, path) if allow_path else None
+        return self._pop_path() if allow_path else None
 
     def _pose_target(self, goal: Node) -> Node | None:
         """The next pose bound for a goal skeleton: the whole skeleton first (its solution shows every
@@ -234,9 +234,8 @@ class Search:
         return next((n for n in goal.path()[:-1] if "pose" not in n.results
                      and _open_goals(n, PREFIX_WORTH) >= PREFIX_WORTH), None)
 
-    def _pop(self, queue: list, levels: tuple[str, ...], first_try: bool = False
-             ) -> tuple[Node, tuple[str, ...]] | None:
-        """The best entry of a heap whose node is free and not ruled out (optionally: never tried)."""
+    def _pop(self, queue: list, levels: tuple[str, ...]) -> tuple[Node, tuple[str, ...]] | None:
+        """The best entry of a heap whose node is free and not ruled out."""
         waiting = []
         try:
             while queue:
@@ -244,7 +243,7 @@ class Search:
                 node = entry[-1]
                 if node.infeasible:
                     continue
-                if node.id in self._busy or (first_try and self._attempts.get(node.id, 0)):
+                if node.id in self._busy:
                     waiting.append(entry)
                     continue
                 return node, levels
@@ -253,10 +252,26 @@ class Search:
                 heapq.heappush(queue, entry)
         return None
 
+    def _pop_path(self, first_try: bool = False) -> tuple[Node, tuple[str, ...]] | None:
+        """The next path candidate: fewest time-outs of its own first, then fewest failed path bounds
+        among skeletons of the same rules (a pattern whose paths fail, such as a throw that must
+        hit, waits behind patterns not yet tried), then the cheapest sequence bound, then the oldest."""
+        self._path = [entry for entry in self._path if not entry[1].infeasible]
+        free = [entry for entry in self._path if entry[1].id not in self._busy
+                and not (first_try and self._attempts.get(entry[1].id, 0))]
+        if not free:
+            return None
+        best = min(free, key=lambda e: (self._attempts.get(e[1].id, 0), self._pattern_failures[_pattern(e[1])],
+                                        e[0], e[1].id))
+        self._path.remove(best)
+        return best[1], ("pose", "sequence", "path")
+
     def _apply(self, node: Node, levels: tuple[str, ...], plan: Plan) -> None:
         self.cache[(node.skeleton(), levels[-1])] = plan
         now = time.perf_counter() - self._start
         for result in plan.levels:
+            if result.level == "path":  # a retry, after one that ran out of time, replaces it
+                node.results[result.level], node.known_after[result.level] = result, now
             node.results.setdefault(result.level, result)
             node.known_after.setdefault(result.level, now)
         level = levels[-1]
@@ -269,14 +284,14 @@ class Search:
             self.stats.retried += 1
         else:
             (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
+        if level == "path" and not ok:
+            self._pattern_failures[_pattern(node)] += 1
         if node.infeasible:
             return  # ruled out meanwhile by a learned fact
         if undecided:
             self._attempts[node.id] = self._attempts.get(node.id, 0) + 1  # again, later, longer
             del self.cache[(node.skeleton(), level)]
-            node.results.pop(level, None)
-            node.known_after.pop(level, None)
-            heapq.heappush(self._path, (self._attempts[node.id], plan.levels[-2].cost, node.id, node))
+            self._path.append((plan.levels[-2].cost, node))
         elif not ok and level == "pose" and node.terminal and self._pose_target(node) is not None:
             self._goal_failed[node.id] = result  # ruled out once its prefixes are decided (_next_task)
         elif not ok:
@@ -288,7 +303,7 @@ class Search:
                     n.known_after.setdefault(level, now)
                 heapq.heappush(self._seq, (result.cost, node.id, node))
         elif level == "sequence":
-            heapq.heappush(self._path, (0, result.cost, node.id, node))
+            self._path.append((result.cost, node))
         else:
             self.solutions.append(Solution(plan, time.perf_counter() - self._start, node))
 
@@ -382,6 +397,11 @@ class Search:
 def _reason(result: LevelResult) -> str:
     """Why a bound ruled a node out: its level and worst violation, e.g. 'pose: touch(...) at slice 2: 0.05'."""
     return f"{result.level}: " + (str(result.violations[0]) if result.violations else result.status)
+
+
+def _pattern(node: Node) -> tuple[str, ...]:
+    """The rules of node's skeleton, without their arguments."""
+    return tuple(n.step.decision.rule for n in node.path())
 
 
 def _open_goals(node: Node, enough: int) -> int:
