@@ -144,9 +144,10 @@ def test_a_finer_level_starts_where_the_coarser_one_holds_the_grasped_tool():
     assert np.allclose(after.rot("stick", s), before.rot("stick", 0), atol=1e-9)
 
 
-def test_the_second_start_guess_holds_tools_as_at_home_and_the_last_grasp_as_before():
-    """The path level's second start guess keeps a tool held over several slices at its grasp from
-    the start configuration (the layout's default), and transfers everything else as the first does."""
+def test_the_home_start_guess_holds_tools_as_at_home_and_the_last_grasp_as_before():
+    """The path level's start guess with tools held as at home keeps a tool held over several slices
+    at its grasp from the start configuration (the layout's default), and transfers everything else
+    as the other guess does."""
     from lgp_cli.optim.solve import transfer
 
     world, steps = world_and_steps("problem-01.g", PUSH)

@@ -242,8 +242,8 @@ class SolverOptions:
 
 
 # Keyframe problems are small and often infeasible (the search's bounds): there the augmented
-# Lagrangian damps zigzags and starts each round lightly damped, which finds their local minima in a
-# third of the steps. The path level, tuned on its own, keeps the defaults.
+# Lagrangian damps zigzags, starts each round lightly damped and gives up sooner: a failing bound
+# takes a quarter of the steps (README). The path level, tuned on its own, keeps the defaults.
 KEYFRAME_AULA = {"reversal_damping": 10.0, "damping_cap": 1.0, "stall_rounds": 3}
 
 
