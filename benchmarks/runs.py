@@ -37,9 +37,13 @@ def search_run(scene: Path, domain: Path, budget: float, depth: int) -> Run:
         solutions = json.loads(summary_path.read_text())["solutions"]
         first, skeleton, rejected = None, "", 0
         for sol in solutions:
-            verified = subprocess.run([*LGP, "verify", str(out / sol["folder"] / "plan.json")], capture_output=True,
-                                      cwd=ROOT).returncode == 0
+            checked = subprocess.run([*LGP, "verify", str(out / sol["folder"] / "plan.json")], capture_output=True,
+                                     text=True, cwd=ROOT)
+            verified = checked.returncode == 0
             rejected += not verified
+            if not verified:  # what failed, for the record: the plan folder is temporary
+                failed = [line.strip() for line in checked.stdout.splitlines() if "FAIL" in line or "INVALID" in line]
+                print(f"rejected: {scene.name} {' '.join(sol['skeleton'])}: {'; '.join(failed)}", file=sys.stderr)
             if verified and (first is None or sol["found_after"] < first):
                 first, skeleton = sol["found_after"], " ".join(sol["skeleton"])
         return Run(first, len(solutions), rejected, skeleton)
