@@ -582,3 +582,31 @@ def test_a_ball_hit_into_flight_leaves_along_its_launch_velocity_at_the_keyframe
     u, _ = _hit_direction(pk, term.frames, term.s, term.core, term.rounding)
     assert u @ launch / np.linalg.norm(launch) > 1 - 1e-4
     assert u[2] > 0.7  # struck from below
+
+
+def test_the_optimizer_measures_a_hit_off_its_contact_normal_as_lgp_verify_does(tmp_path):
+    """A path is only feasible when the struck body leaves along the shapes' contact normal, which
+    is `Impulse`'s direction for a round body but not for a box struck near an edge: on an arbitrary
+    configuration the optimizer's check and `lgp verify` give the same amount off the normal."""
+    from lgp_cli.optim.build import hits_off_normal
+    from lgp_cli.optim.result import LevelResult, Plan
+    from lgp_cli.optim.solve import _with_events, trajectory_of
+    from lgp_cli.output.write import write_plan
+    from lgp_cli.verify.run import verify_file
+
+    world, steps = world_and_steps("problem-04.g", HIT_SLIDE)
+    entries = build_skeleton([s.geometry for s in steps])
+    problem = build_problem(world, entries, [s.decision.rule for s in steps], "path",
+                            Settings(steps=3, collisions="off"))
+    x = problem.layout.x0 + 0.01 * np.random.default_rng(8).standard_normal(problem.layout.n)
+    ((frames, s, off, vertical),) = hits_off_normal(world, problem, x, 0.0)
+    assert frames == ("stick1", "redBall") and off > 1e-3 and vertical > 1e-3
+    assert hits_off_normal(world, problem, x, 2 * max(off, vertical)) == []
+    path = LevelResult("path", False, "an arbitrary configuration", 0.0, 0.0, 0.0, 0, 0.0, 1e-3)
+    plan = Plan(str(SCENES / "tool_use" / "problem-04.g"), str(DOMAINS / "tool_use.g"),
+                tuple(str(st.decision) for st in steps), tuple((e.symbol, e.frames, e.start, e.end) for e in entries),
+                levels=[path], trajectory=_with_events(trajectory_of(world, problem, x), entries, problem))
+    write_plan(plan, tmp_path, world.scene)
+    direction = verify_file(tmp_path / "plan.json", world=world).worst("impulse direction")
+    assert direction.slice == s + 1  # plan slices count the start configuration
+    assert off == pytest.approx(direction.amount, rel=1e-6)

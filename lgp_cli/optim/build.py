@@ -297,6 +297,39 @@ def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: S
     return missed
 
 
+def hits_off_normal(world: World, problem: Problem, x: np.ndarray, tolerance: float) -> list[tuple]:
+    """Hits of solution x whose struck body B does not leave along the contact normal that the two
+    shapes' signed distance gives (as `lgp verify` measures it): `Impulse` takes the direction from
+    A's core box to B's origin, which is that normal for a round B but not for a box struck near an
+    edge. Returns (frames, slice, off, vertical) of each hit where either is above the tolerance: the
+    part of Δv_B off the normal [m/s] (its horizontal part for a slide) and, for a slide, A's vertical
+    momentum change against the blow's vertical part J n_z [kg·m/s] (0 otherwise)."""
+    pk = PathKinematics(problem.layout, x)
+    times = problem.grid.times
+    out = []
+    for term in problem.terms:
+        if not isinstance(term, Impulse):
+            continue
+        a, b = term.frames
+        s = term.s
+        h1 = times[s] - (times[s - 1] if s >= 1 else 0.0)
+        h2 = times[s + 1] - times[s]
+        dva, dvb = ((pk.pos(f, s + 1) - pk.pos(f, s)) / h2 - (pk.pos(f, s) - pk.pos(f, s - 1)) / h1 for f in (a, b))
+        query = DistanceQuery(world.shape(a).geometry, world.shape(b).geometry)
+        n = np.asarray(query(pk.rot(a, s), pk.pos(a, s), pk.rot(b, s), pk.pos(b, s)).normal, dtype=float)
+        n = n / max(float(np.linalg.norm(n)), 1e-12)
+        vertical = 0.0  # a slide: A's vertical change against the blow's vertical part J n_z
+        if term.planar:
+            flat = max(float(n[:2] @ n[:2]), 1e-12)
+            ma, mb = term.masses
+            vertical = abs(ma * dva[2] + mb * float(n[:2] @ dvb[:2]) / flat * n[2])
+            n, dvb = np.array([n[0], n[1], 0.0]) / np.sqrt(flat), np.array([dvb[0], dvb[1], 0.0])
+        off = float(np.linalg.norm(np.cross(dvb, n))) if dvb @ n >= 0 else float(np.linalg.norm(dvb))
+        if max(off, vertical) > tolerance:
+            out.append(((a, b), s, off, vertical))
+    return out
+
+
 def _midpoints_in_collision(world: World, layout: Layout, spans: dict[int, set[frozenset]],
                             x: np.ndarray) -> dict[tuple[str, str], int]:
     """Pairs that penetrate (d < 0) halfway between two slices, with the first such slice s (the

@@ -23,6 +23,7 @@ from .build import (
     build_problem,
     collisions_missed,
     hard_collisions,
+    hits_off_normal,
 )
 from .evaluation import PathKinematics
 from .features import SHARP_ROUNDING, Impulse
@@ -294,6 +295,10 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         if missed:  # honest: a collision the NLP never saw makes the level infeasible
             found = tuple(Violation("collision (unwatched)", pair, s, HARD_MARGIN) for pair, s in missed.items())
             result = replace(result, feasible=False, violations=found[:5] + result.violations)
+    off = hits_off_normal(world, problem, x, options.tolerance) if result.feasible and level == "path" else []
+    if off:  # honest: a blow the contact normal does not carry (a box struck near an edge)
+        found = tuple(Violation("hit off the contact normal", frames, s, max(amounts)) for frames, s, *amounts in off)
+        result = replace(result, feasible=False, violations=found + result.violations)
     return problem, x, result
 
 
