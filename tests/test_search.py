@@ -181,3 +181,21 @@ def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_t
     assert hit_right.infeasible
     assert search._pop_path() == (throw, levels)
     assert search._pop_path() == (hit_left, levels)
+
+
+def test_an_ordered_search_with_two_workers_applies_the_same_bounds_in_the_same_order():
+    """`ordered` (`--deterministic`): two runs with two worker processes compute the same bounds with
+    the same verdicts in the same order, up to the first solution."""
+    scene_path, domain_path = SCENES / "tool_use" / "problem-05.g", DOMAINS / "tool_use.g"
+    scene = load_scene(scene_path)
+    problem = make_problem(scene, load_domain(domain_path))
+    orders = []
+    for _ in range(2):
+        search = Search(problem.logic, problem.start, World(scene), str(scene_path), str(domain_path),
+                        SearchOptions(max_depth=3, time_limit=600, workers=2, ordered=True))
+        result = search.run()
+        assert result.solutions
+        applied = sorted((n.known_after[lv], n.id, lv, r.feasible) for n in result.root.subtree()
+                         for lv, r in n.results.items() if not r.status.startswith("implied"))
+        orders.append([(node, level, ok) for _, node, level, ok in applied])
+    assert orders[0] == orders[1] and len(orders[0]) > 10
