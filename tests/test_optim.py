@@ -610,3 +610,20 @@ def test_the_optimizer_measures_a_hit_off_its_contact_normal_as_lgp_verify_does(
     direction = verify_file(tmp_path / "plan.json", world=world).worst("impulse direction")
     assert direction.slice == s + 1  # plan slices count the start configuration
     assert off == pytest.approx(direction.amount, rel=1e-6)
+
+
+def test_a_solve_whose_violation_stays_hopeless_at_a_large_penalty_ends():
+    """Once the penalty weight reaches `stall_mu`, a violation still above `hopeless` ends the solve
+    after that round (a wreck no further round mends); with the bar out of reach the same solve
+    goes on to converge."""
+    from lgp_cli.optim.aula import AulaOptions, solve_aula
+
+    world, steps = world_and_steps("problem-05.g", THROW)
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "sequence", Settings(collisions="off"))
+    x0 = problem.layout.x0
+    ends = solve_aula(problem.nlp, x0, AulaOptions(stall_mu=AulaOptions.mu, hopeless=0.0, inner=3))
+    goes_on = solve_aula(problem.nlp, x0, AulaOptions(stall_mu=AulaOptions.mu, hopeless=np.inf, inner=3))
+    assert ends.iterations <= 3 < goes_on.iterations
+    assert max(goes_on.max_eq, goes_on.max_ineq) <= AulaOptions.tolerance
+    assert not ends.timed_out

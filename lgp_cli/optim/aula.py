@@ -34,6 +34,8 @@ class AulaOptions:
     stall_mu: float = 1e4  # once the penalty is this large, ...
     stall_ratio: float = 0.7  # ... outer steps that leave the violation above this factor of its best,
     stall_rounds: int = 6  # this many in a row, end the solve: the constraints cannot be met
+    hopeless: float = 1.0  # a violation still this large [m, rad, m/s, ...] once the penalty is stall_mu
+    # ends the solve too: a wreck (a thrown tool falling through its table) that no further round mends
     reversal_damping: float = 1.0  # a step that turns back on the last one multiplies the damping by this:
     # a zigzag across a kink (an inequality that turns active and inactive) then shortens its steps
     damping_cap: float = 1e2  # the damping each outer round starts from, at most
@@ -145,7 +147,7 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
             break
         violation = max(max_eq, max_ineq)
         stalled = stalled + 1 if mu >= options.stall_mu and violation > options.stall_ratio * best else 0
-        if stalled >= options.stall_rounds:
+        if stalled >= options.stall_rounds or (mu >= options.stall_mu and violation >= options.hopeless):
             break
         best = min(best, violation)
         lam_h = lam_h + 2 * mu * h
