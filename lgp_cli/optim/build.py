@@ -305,16 +305,14 @@ def hits_off_normal(world: World, problem: Problem, x: np.ndarray, tolerance: fl
     part of Δv_B off the normal [m/s] (its horizontal part for a slide) and, for a slide, A's vertical
     momentum change against the blow's vertical part J n_z [kg·m/s] (0 otherwise)."""
     pk = PathKinematics(problem.layout, x)
-    times = problem.grid.times
     out = []
     for term in problem.terms:
         if not isinstance(term, Impulse):
             continue
         a, b = term.frames
         s = term.s
-        h1 = times[s] - (times[s - 1] if s >= 1 else 0.0)
-        h2 = times[s + 1] - times[s]
-        dva, dvb = ((pk.pos(f, s + 1) - pk.pos(f, s)) / h2 - (pk.pos(f, s) - pk.pos(f, s - 1)) / h1 for f in (a, b))
+        coef, dvb, _, _ = term.hit(pk)
+        dva = sum(c * pk.pos(a, k) for k, c in coef.items())
         query = DistanceQuery(world.shape(a).geometry, world.shape(b).geometry)
         n = np.asarray(query(pk.rot(a, s), pk.pos(a, s), pk.rot(b, s), pk.pos(b, s)).normal, dtype=float)
         n = n / max(float(np.linalg.norm(n)), 1e-12)

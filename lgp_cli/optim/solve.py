@@ -13,6 +13,7 @@ from functools import partial
 
 import numpy as np
 
+from ..kin.model import KinModel
 from ..kin.world import World
 from ..lang.vocabulary import GeoLiteral
 from .build import (
@@ -57,7 +58,12 @@ def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, mod
     default): away from where it was grasped, so that the joints interpolated between keyframes do not
     drag a long tool through its table."""
     new = _Variables(layout, modes, grid)
-    grippers = _grippers(new) if held_as_at_home else set()
+    base = new.layout.base
+    grippers = set()  # robot frames (or frames below one) that hold an object in a stable mode
+    if held_as_at_home:
+        grippers = {seg.parent for seg in new.modes.segments if seg.kind == "stable" and seg.parent is not None
+                    and (seg.parent in base.robot_frames or _on_robot(base, seg.parent))}
+    robot = base.robot_frames | _robot_frames(new)
     x = new.layout.x0.copy()
     nr = new.layout.n_robot
     home = new.layout.base.q0[:nr]
@@ -69,11 +75,11 @@ def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, mod
     for s in range(new.grid.T):
         model = new.layout.trees[new.layout.tree_of[s]].model
         for block in model.blocks:
-            if block.frame in new.layout.base.robot_frames or s * nr > len(x):
+            if block.frame in robot:
                 continue
             cols = new.layout.block_columns(block.frame, s)
             seg = new.modes.segment_at(block.frame, s)
-            if cols is None or seg is None or block.frame in _robot_frames(new):
+            if cols is None or seg is None:
                 continue
             segs = _segments_of(new, block.frame)
             if seg not in segs or (seg.kind == "stable" and seg.parent in grippers and seg.end > seg.start):
@@ -91,24 +97,6 @@ def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, mod
                 pk_prev = pk_prev or PathKinematics(prev.layout, x_prev)
                 x[cols] += _flight_guess(pk_prev, prev, model, block, pseg, new.grid.times[s])
     return np.clip(x, new.layout.lb, new.layout.ub)
-
-
-def _grippers(new: _Variables) -> set[str]:
-    """Frames of the robot that hold objects in some stable mode (not objects riding on objects)."""
-    robot = _robot_frames(new) | set(new.layout.base.robot_frames)
-    objects = {seg.frame for seg in new.modes.segments}
-    out = set()
-    for seg in new.modes.segments:
-        if seg.kind != "stable" or seg.parent is None:
-            continue
-        model = new.layout.trees[new.layout.tree_of[seg.start]].model
-        i = model.index.get(seg.parent)
-        while i is not None and i >= 0 and model.frames[i].name not in objects:
-            if model.frames[i].name in robot:
-                out.add(seg.parent)
-                break
-            i = int(model.parent[i])
-    return out
 
 
 def _flight_guess(pk: PathKinematics, prev: Problem | _Variables, model, block, pseg, t: float) -> np.ndarray:
@@ -142,7 +130,7 @@ def trajectory_of(world: World, problem: Problem, x: np.ndarray) -> Trajectory:
     joints = np.vstack((layout.base.q0[:nr], layout.robot_joints(x)))
     robot_links = world.model.robot_frames
     movable = [f.name for f in world.scene.frames.values()
-               if f.shape is not None and f.name not in robot_links and not _on_robot(world, f.name)]
+               if f.shape is not None and f.name not in robot_links and not _on_robot(world.model, f.name)]
     objects = {}
     from ..kin.so3 import matrix_to_quat
 
@@ -157,12 +145,13 @@ def trajectory_of(world: World, problem: Problem, x: np.ndarray) -> Trajectory:
                       tuple(k + 1 for k in grid.keyframes))
 
 
-def _on_robot(world: World, frame: str) -> bool:
-    f = world.scene.frames[frame]
-    while f.parent is not None:
-        if f.parent in world.model.robot_frames:
+def _on_robot(model: KinModel, frame: str) -> bool:
+    """Whether `frame` hangs below a robot link in `model`'s tree (a gripper, the robot's shapes)."""
+    i = int(model.parent[model.index[frame]])
+    while i >= 0:
+        if model.frames[i].name in model.robot_frames:
             return True
-        f = world.scene.frames[f.parent]
+        i = int(model.parent[i])
     return False
 
 

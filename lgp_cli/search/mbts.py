@@ -272,8 +272,9 @@ class Search:
         for result in plan.levels:
             if result.level == "path":  # a retry, after one that ran out of time, replaces it
                 node.results[result.level], node.known_after[result.level] = result, now
-            node.results.setdefault(result.level, result)
-            node.known_after.setdefault(result.level, now)
+            else:
+                node.results.setdefault(result.level, result)
+                node.known_after.setdefault(result.level, now)
         level = levels[-1]
         result = plan.levels[-1]
         ok = result.feasible and result.level == level
