@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lgp_cli.kin.distance import DistanceQuery, PairSet, distance_jacobian, signed_distance
+from lgp_cli.kin.distance import DistanceQuery, PairSet, bounding_box, box_gaps, distance_jacobian, signed_distance
 from lgp_cli.kin.fk import forward
 from lgp_cli.kin.model import KinFrame, KinJoint, KinModel
 from lgp_cli.kin.shapes import CollisionShape, coal_geometry, half_height, resting_height
@@ -169,3 +169,24 @@ def test_pair_sets_batch_over_slices_and_pairs():
         assert result.distance[s, 0] == pytest.approx(hit.distance)
         assert np.allclose(J[s, 0], distance_jacobian(kin, A, B, hit, s))
         assert np.allclose(J[s, 0], J[s, 1])
+
+
+def test_bounding_box_gaps_bound_every_distance_from_below_and_are_tight_along_a_face():
+    """Collision pairs are pruned where the boxes' gap exceeds 15 cm, before coal is asked: the gap must
+    never exceed the true distance (rounded boxes, capsules, cylinders, spheres, at random poses), and a
+    hand above a wide table must be seen as far as it is, which bounding spheres are not."""
+    shapes = [geometry(ShapeType.box, 1.0, 0.6, 0.05), geometry(ShapeType.ssBox, 0.3, 0.1, 0.06, 0.02),
+              geometry(ShapeType.sphere, 0.05), geometry(ShapeType.capsule, 0.4, 0.03),
+              geometry(ShapeType.cylinder, 0.2, 0.05)]
+    rng = np.random.default_rng(8)
+    for a in shapes:
+        for b in shapes:
+            query, box_a, box_b = DistanceQuery(a, b), bounding_box(a), bounding_box(b)
+            for _ in range(50):
+                Ra, Rb, pa, pb = rotation(rng), rotation(rng), rng.uniform(-0.6, 0.6, 3), rng.uniform(-0.6, 0.6, 3)
+                bound = box_gaps(Ra[None], pa[None], box_a[None], Rb[None], pb[None], box_b[None])[0]
+                assert bound <= query(Ra, pa, Rb, pb).distance + 1e-9
+    table, hand = geometry(ShapeType.box, 2.0, 2.0, 0.04), geometry(ShapeType.sphere, 0.03)
+    above = box_gaps(I3[None], np.zeros((1, 3)), bounding_box(table)[None], I3[None], np.array([[0.9, 0.9, 0.15]]),
+                     bounding_box(hand)[None])[0]
+    assert above == pytest.approx(0.15 - 0.02 - 0.03, abs=1e-12)

@@ -127,6 +127,22 @@ def test_point_link_quaternion_and_relative_jacobians_agree_with_finite_differen
         assert np.allclose(Jrel_w[..., j], np.stack((W[:, 2, 1], W[:, 0, 2], W[:, 1, 0]), -1), atol=1e-7)
 
 
+def test_a_point_jacobian_along_a_direction_is_one_row_of_the_dense_point_jacobian(model):
+    """Collision rows take d (u·x)/dq for single (frame, slice, point) triples: the same numbers as
+    the dense point Jacobians, contracted with u, for frames on either arm and on the world."""
+    rng = np.random.default_rng(6)
+    kin = forward(model, model.q0 + 0.4 * rng.standard_normal((3, model.n_vars)))
+    names = ["right_hand_link", "left_wrist", "baxterR", model.frames[0].name]
+    idx = model.frame_index(names * 2)
+    slices = rng.integers(0, 3, len(idx))
+    points, directions = rng.standard_normal((len(idx), 3)), rng.standard_normal((len(idx), 3))
+    rows = kin.point_jacobian_along(idx, slices, points, directions)
+    for i, (f, s) in enumerate(zip(idx, slices, strict=True)):
+        dense = kin.point_jacobian(int(f), np.broadcast_to(points[i], (3, 3)))[s]  # (3, n)
+        assert np.allclose(rows[i], directions[i] @ dense, atol=1e-12)
+    assert np.any(rows)
+
+
 def test_link_jacobian_lists_every_nonzero_column_of_every_link(model):
     rng = np.random.default_rng(4)
     q = model.q0 + 0.3 * rng.standard_normal((2, model.n_vars))

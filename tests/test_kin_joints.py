@@ -121,3 +121,23 @@ def test_joint_value_inverts_the_motion(jtype):
     back = np.array(joint_value(jtype, tuple(axis), lm.t[0, 0], lm.R[0, 0]))
     again = MOTIONS[jtype](back[None, None], axis[None])
     assert np.allclose(again.R, lm.R) and np.allclose(again.t, lm.t)
+
+
+def test_rotation_matrices_and_quaternions_convert_both_ways_in_every_branch():
+    """Shepperd's method picks the largest of w, x, y, z to divide by: half turns about each axis take
+    the other branches. One matrix (plain floats) and a batch give the same quaternion, w >= 0."""
+    from lgp_cli.kin.so3 import matrix_to_quat, quat_to_matrix
+
+    rng = np.random.default_rng(12)
+    q = rng.standard_normal((200, 4))
+    q[:4] = [[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.0]]
+    q[4:8] = q[:4] + 0.01 * rng.standard_normal((4, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    q *= np.where(q[:, :1] < 0, -1.0, 1.0)
+    R = quat_to_matrix(q)
+    assert np.allclose(R @ np.swapaxes(R, 1, 2), np.eye(3), atol=1e-12)
+    batch = matrix_to_quat(R)
+    one = np.array([matrix_to_quat(r) for r in R])
+    assert np.allclose(batch, one, atol=1e-12) and np.all(batch[:, 0] >= 0)
+    assert np.allclose(quat_to_matrix(batch), R, atol=1e-12)
+    assert np.allclose(batch[8:], q[8:], atol=1e-12)  # w > 0 there: the same quaternion, not only the same rotation

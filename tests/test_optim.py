@@ -627,3 +627,19 @@ def test_a_solve_whose_violation_stays_hopeless_at_a_large_penalty_ends():
     assert ends.iterations <= 3 < goes_on.iterations
     assert max(goes_on.max_eq, goes_on.max_ineq) <= AulaOptions.tolerance
     assert not ends.timed_out
+
+
+def test_dense_and_sparse_steps_of_the_augmented_lagrangian_take_the_same_path(throw_setup, monkeypatch):
+    """Keyframe problems solve their Gauss–Newton systems densely (scipy.sparse costs more than the
+    arithmetic there): the same iterates and verdict as the sparse solve, step for step."""
+    from lgp_cli.optim import aula
+
+    world, steps = throw_setup
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "pose", Settings())
+    assert problem.nlp.n <= aula.DENSE_LIMIT
+    dense = aula.solve_aula(problem.nlp, problem.layout.x0)
+    monkeypatch.setattr(aula, "DENSE_LIMIT", 0)
+    sparse = aula.solve_aula(problem.nlp, problem.layout.x0)
+    assert dense.iterations == sparse.iterations and dense.max_eq <= 1e-3
+    assert np.allclose(dense.x, sparse.x, atol=1e-8)

@@ -70,6 +70,33 @@ class DistanceQuery:
         return f"DistanceQuery(tolerance={self._request.gjk_tolerance:g})"
 
 
+def bounding_box(geometry) -> np.ndarray:
+    """(6,): centre and half extents [m] of a coal geometry's bounding box in its frame's coordinates
+    (axis-aligned there; a swept-sphere radius included)."""
+    geometry.computeLocalAABB()
+    box = geometry.aabb_local
+    lo, hi = np.asarray(box.min_, dtype=float), np.asarray(box.max_, dtype=float)
+    return np.concatenate(((lo + hi) / 2, (hi - lo) / 2))
+
+
+def box_gaps(R_a: np.ndarray, p_a: np.ndarray, box_a: np.ndarray, R_b: np.ndarray, p_b: np.ndarray,
+             box_b: np.ndarray) -> np.ndarray:
+    """(k,) lower bounds of the distances of k shape pairs from their frames' poses (R (k, 3, 3),
+    p (k, 3)) and bounding boxes (k, 6) (`bounding_box`): the largest gap between the two boxes'
+    projections on the six box axes and the line of centres. A projection never lengthens a
+    distance, so each gap bounds it from below; the face axes make it tight for a hand above a table,
+    where bounding spheres are not (the table's radius is its half diagonal)."""
+    c = p_b + np.einsum("kij,kj->ki", R_b, box_b[:, :3]) - p_a - np.einsum("kij,kj->ki", R_a, box_a[:, :3])
+    h_a, h_b = box_a[:, 3:], box_b[:, 3:]
+    C = np.abs(np.einsum("kji,kjl->kil", R_a, R_b))  # |R_aᵀ R_b|: b's axes in a's coordinates
+    t_a, t_b = np.abs(np.einsum("kji,kj->ki", R_a, c)), np.abs(np.einsum("kji,kj->ki", R_b, c))
+    on_a = t_a - h_a - np.einsum("kil,kl->ki", C, h_b)
+    on_b = t_b - h_b - np.einsum("kil,ki->kl", C, h_a)
+    length = np.sqrt(np.einsum("ki,ki->k", c, c))
+    on_line = length - (np.einsum("ki,ki->k", t_a, h_a) + np.einsum("ki,ki->k", t_b, h_b)) / np.maximum(length, 1e-12)
+    return np.maximum(np.maximum(on_a.max(axis=1), on_b.max(axis=1)), on_line)
+
+
 def signed_distance(a: CollisionShape, b: CollisionShape, kin: Kinematics, s: int = 0) -> Proximity:
     """One query of shapes a and b at slice s (builds a fresh query; use DistanceQuery in loops)."""
     R, p = kin.rotation([a.index, b.index])[s], kin.position([a.index, b.index])[s]

@@ -140,6 +140,22 @@ class Kinematics:
         cols = self.lin[m] + _cross(self.omega[m], x.swapaxes(0, 1)[k])  # (C, S, 3)
         return self._scatter(len(idx), k, var, cols, single)
 
+    def point_jacobian_along(self, idx: np.ndarray, s: np.ndarray, points: np.ndarray, directions: np.ndarray
+                             ) -> np.ndarray:
+        """(k, n): row i is d (u_i · x_i) / d q at slice s_i, for world points x_i (k, 3) fixed on the
+        links of frames idx (k,) and constant directions u_i (k, 3). For many single rows (collision
+        distances) without the dense (S, K, 3, n) Jacobians: n·(lin_m + ω_m × x) = n·lin_m + (x × n)·ω_m."""
+        k, m, var = self._columns(np.asarray(idx))
+        at = np.asarray(s)[k]
+        values = np.einsum("ci,ci->c", directions[k], self.lin[m, at]) \
+            + np.einsum("ci,ci->c", _cross(points, directions)[k], self.omega[m, at])
+        out = np.zeros((len(idx), self.model.n_vars))
+        if self.model.pairs_unique:
+            out[k, var] = values
+        else:  # a mimic joint and its target on one chain: contributions add up
+            np.add.at(out, (k, var), values)
+        return out
+
     def jacobian_pos(self, frames: FrameRef) -> np.ndarray:
         """Position Jacobians of frame origins: (S, K, 3, n), or (S, 3, n) for one frame."""
         idx, single = self._index(frames)
@@ -222,7 +238,7 @@ def forward(model: KinModel, q: np.ndarray | None = None) -> Kinematics:
     T = np.empty((NL + 1, S, 4, 4))
     T[NL] = np.eye(4)
     for lv, par in zip(model.levels, model.level_parents, strict=True):
-        T[lv] = TM[lv] if (par == NL).all() else T[par] @ TM[lv]
+        T[lv] = TM[lv] if par is None else T[par] @ TM[lv]
 
     Tm = T[model.motion_link]  # (M, S, 4, 4)
     omega = Tm[..., :3, 0] * w_loc[..., 0, None] + Tm[..., :3, 1] * w_loc[..., 1, None] \

@@ -140,17 +140,16 @@ def _universal(q: np.ndarray, axis: np.ndarray) -> LocalMotion:
     return LocalMotion(np.zeros(q.shape[:2] + (3,)), Ra @ Rb, dt, w)
 
 
+_H_INDEX = np.array([[1, 2, 3], [0, 3, 2], [3, 0, 1], [2, 1, 0]])  # H[j] = sign · (w, x, y, z)[index]
+_H_SIGN = np.array([[-1.0, -1.0, -1.0], [1.0, -1.0, 1.0], [1.0, 1.0, -1.0], [-1.0, 1.0, 1.0]])
+
+
 def _quat_part(q4: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rotation (..., 3, 3) and body-rate columns (..., 4, 3) of raw quaternions (..., 4)."""
     n = np.sqrt(np.einsum("...i,...i->...", q4, q4))[..., None]
     qh = q4 / n
-    k = 2.0 / n  # (..., 1)
-    w, x, y, z = (qh[..., i] * k[..., 0] for i in range(4))
-    H = np.empty(q4.shape[:-1] + (4, 3))  # row j: ω per unit dq_j; rows 1..3 are (w I - [u]x)^T = w I + [u]x
-    H[..., 0, 0], H[..., 0, 1], H[..., 0, 2] = -x, -y, -z
-    H[..., 1, 0], H[..., 1, 1], H[..., 1, 2] = w, -z, y
-    H[..., 2, 0], H[..., 2, 1], H[..., 2, 2] = z, w, -x
-    H[..., 3, 0], H[..., 3, 1], H[..., 3, 2] = -y, x, w
+    # row j: ω per unit dq_j, 2/|q| times (−v; w I + [v]×) for unit (w, v): one gather, one product
+    H = qh[..., _H_INDEX] * (_H_SIGN * (2.0 / n)[..., None])
     return quat_to_matrix(qh), H
 
 

@@ -180,7 +180,8 @@ class KinModel:
         self.offsets[:, :3, :3], self.offsets[:, :3, 3], self.offsets[:, 3, 3] = off_R, off_p, 1.0
         self.link_depth = depth
         self.levels = [np.nonzero(depth[:NL] == d)[0] for d in range(1, int(depth.max(initial=0)) + 1)]
-        self.level_parents = [link_parent[lv] for lv in self.levels]
+        # per depth level, its links' parent links, or None where every parent is the world
+        self.level_parents = [None if (link_parent[lv] == NL).all() else link_parent[lv] for lv in self.levels]
 
     def _compile_vars(self) -> None:
         def is_robot(i: int) -> bool:

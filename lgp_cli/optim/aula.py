@@ -52,9 +52,13 @@ class AulaResult:
     timed_out: bool = False  # stopped by max_seconds before meeting the tolerance
 
 
+DENSE_LIMIT = 200  # variables: below this (the keyframe levels) dense linear algebra beats scipy.sparse's overhead
+
+
 def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: float
-             ) -> tuple[np.ndarray, sp.csr_matrix, float]:
-    """The augmented Lagrangian as one residual vector (r, its Jacobian) and its value."""
+             ) -> tuple[np.ndarray, np.ndarray | sp.csr_matrix, float]:
+    """The augmented Lagrangian as one residual vector (r, its Jacobian, dense for small problems) and
+    its value."""
     ev = nlp.evaluate(x)
     r_c, d_c = ev["sos"]
     h, d_h = ev["eq"]
@@ -68,7 +72,12 @@ def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: 
     rows = np.concatenate((gc.rows, gh.rows + gc.m, gg.rows[on] + gc.m + gh.m))
     cols = np.concatenate((gc.cols, gh.cols, gg.cols[on]))
     data = np.concatenate((d_c, sq * d_h, sq * d_g[on]))
-    J = sp.csr_matrix((data, (rows, cols)), shape=(gc.m + gh.m + gg.m, nlp.n))
+    shape = (gc.m + gh.m + gg.m, nlp.n)
+    if nlp.n <= DENSE_LIMIT:
+        J = np.zeros(shape)
+        J[rows, cols] = data  # (row, column) pairs are unique within each group, and groups take their own rows
+    else:
+        J = sp.csr_matrix((data, (rows, cols)), shape=shape)
     r = np.concatenate((r_c, r_h, r_g))
     constant = -np.sum(lam_h ** 2) / (4 * mu) - np.sum(np.where(active, lam_g ** 2, 0.0)) / (4 * mu)
     return r, J, float(r @ r + constant)
@@ -108,11 +117,14 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
         for _ in range(options.inner):
             r, J, f = _stacked(nlp, x, lam_h, lam_g, mu)
             grad = J.T @ r
-            JtJ = (J.T @ J).tocsc()
+            dense = isinstance(J, np.ndarray)
+            JtJ = J.T @ J if dense else (J.T @ J).tocsc()
             accepted, grow = False, 2.0
             for _ in range(12):  # Levenberg–Marquardt, damping by the gain ratio (Nielsen's rule)
-                A = JtJ + sp.identity(nlp.n, format="csc") * damping
-                delta = -spla.spsolve(A, grad)
+                if dense:
+                    delta = -np.linalg.solve(JtJ + damping * np.eye(nlp.n), grad)
+                else:
+                    delta = -spla.spsolve(JtJ + sp.identity(nlp.n, format="csc") * damping, grad)
                 big = np.max(np.abs(delta), initial=0.0)
                 if big > options.max_step:
                     delta *= options.max_step / big

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..kin.distance import DistanceQuery
+from ..kin.distance import DistanceQuery, bounding_box, box_gaps
 from ..kin.shapes import core_box
 from ..kin.world import World
 from ..lang.scene import DEFAULT_MASS
@@ -149,36 +149,37 @@ def _moving_pairs(world: World, model) -> list:
             if not (model.link_of[a.index] == model.n_links and model.link_of[b.index] == model.n_links)]
 
 
-def _sphere_gaps(pairs: list, R: np.ndarray, P: np.ndarray, spheres: dict) -> np.ndarray:
-    """(S, K) gaps between the K pairs' bounding spheres at the S poses R (S, F, 3, 3), P (S, F, 3): a
-    lower bound of each distance. `spheres` caches (centre, radius) per shape index."""
+def _box_gaps(pairs: list, R: np.ndarray, P: np.ndarray, boxes: dict) -> np.ndarray:
+    """(S, K) lower bounds of the K pairs' distances at the S poses R (S, F, 3, 3), P (S, F, 3): their
+    bounding boxes' gaps (`box_gaps`; far tighter than bounding spheres above a wide table). `boxes`
+    caches `bounding_box` per shape index."""
     for shape in {sh.index: sh for pair in pairs for sh in pair}.values():
-        if shape.index not in spheres:
-            spheres[shape.index] = bounding_sphere(shape.geometry)
+        if shape.index not in boxes:
+            boxes[shape.index] = bounding_box(shape.geometry)
     ia, ib = np.array([a.index for a, _ in pairs]), np.array([b.index for _, b in pairs])
-    ca, ra = np.array([spheres[i][0] for i in ia]), np.array([spheres[i][1] for i in ia])
-    cb, rb = np.array([spheres[i][0] for i in ib]), np.array([spheres[i][1] for i in ib])
-    wa = P[:, ia] + np.einsum("spij,pj->spi", R[:, ia], ca)
-    wb = P[:, ib] + np.einsum("spij,pj->spi", R[:, ib], cb)
-    return np.linalg.norm(wb - wa, axis=-1) - ra - rb
+    S, K = len(R), len(pairs)
+    ba = np.broadcast_to(np.array([boxes[i] for i in ia]), (S, K, 6)).reshape(-1, 6)
+    bb = np.broadcast_to(np.array([boxes[i] for i in ib]), (S, K, 6)).reshape(-1, 6)
+    return box_gaps(R[:, ia].reshape(-1, 3, 3), P[:, ia].reshape(-1, 3), ba,
+                    R[:, ib].reshape(-1, 3, 3), P[:, ib].reshape(-1, 3), bb).reshape(S, K)
 
 
 def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[frozenset]], x: np.ndarray,
                       prune: float | None, keep: frozenset = frozenset()) -> dict[tuple[str, str], list[int]]:
     """Collision pairs to watch and the slices to watch them at: not intended there, and (with `prune`)
-    within `prune` metres at that slice of x (bounding spheres first, then coal), or listed in `keep`."""
+    within `prune` metres at that slice of x (bounding boxes first, then coal), or listed in `keep`."""
     pk = PathKinematics(layout, x)
     candidates: dict[tuple[str, str], list[int]] = {}
     close: dict[tuple[str, str], list[int]] = {}  # slices where the pair is within `prune`
     queries: dict[tuple[str, str], DistanceQuery] = {}
-    spheres: dict[int, tuple[np.ndarray, float]] = {}
+    boxes: dict[int, np.ndarray] = {}
     for j, tree in enumerate(layout.trees):
         pairs = _moving_pairs(world, tree.model)
         if not pairs:
             continue  # only shapes that do not move in this tree
         kin = pk.kins[j]
         R, P = kin.rot, kin.pos  # (S_j, F, 3, 3), (S_j, F, 3)
-        gap = np.full((len(R), len(pairs)), -np.inf) if prune is None else _sphere_gaps(pairs, R, P, spheres)
+        gap = np.full((len(R), len(pairs)), -np.inf) if prune is None else _box_gaps(pairs, R, P, boxes)
         for r, s in enumerate(range(tree.first, tree.last + 1)):
             for p, (a, b) in enumerate(pairs):
                 key = (a.frame, b.frame)
@@ -344,7 +345,7 @@ def _midpoints_in_collision(world: World, layout: Layout, spans: dict[int, set[f
         j, start, end = layout.midpoint_columns(s)
         q0 = layout.trees[j].model.q0
         mids.setdefault(j, []).append((s, 0.5 * ((q0 if start is None else x[start]) + x[end])))
-    spheres: dict[int, tuple[np.ndarray, float]] = {}
+    boxes: dict[int, np.ndarray] = {}
     queries: dict[tuple[str, str], DistanceQuery] = {}
     out: dict[tuple[str, str], int] = {}
     for j, items in mids.items():
@@ -354,7 +355,7 @@ def _midpoints_in_collision(world: World, layout: Layout, spans: dict[int, set[f
         pairs = _moving_pairs(world, model)
         if not pairs:
             continue
-        gap = _sphere_gaps(pairs, R, P, spheres)
+        gap = _box_gaps(pairs, R, P, boxes)
         for r, (s, _) in enumerate(items):
             either = spans[max(s, 0)] | spans[s + 1]
             for p, (a, b) in enumerate(pairs):

@@ -20,7 +20,7 @@ class PathKinematics:
         self.layout = layout
         self.x = x
         self.kins: list[Kinematics] = layout.kinematics(x)
-        self.home = forward(layout.base)  # the prefix configuration
+        self.home = layout.home  # the prefix configuration
         self._cache: dict = {}
 
     def _where(self, s: int) -> tuple[int, int]:

@@ -542,12 +542,9 @@ def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.nda
         pa[near] = Pa[near] + world[:, 0]
         normal[near] = world[:, 1]
         pb[near] = pa[near] + dist[near, None] * normal[near]
-    g = term.margin - dist
-    Jp, Jw = kin.jacobian_pos(frames), kin.jacobian_ang(frames)  # (S_j, K, 3, n_j)
-    J = (np.einsum("ki,kin->kn", normal, Jp[r, ib] - Jp[r, ia])
-         - np.einsum("ki,kin->kn", _cross_rows(normal, pb - Pb), Jw[r, ib])
-         + np.einsum("ki,kin->kn", _cross_rows(normal, pa - Pa), Jw[r, ia]))  # d distance
-    return g, -J
+    idx = kin.model.frame_index(frames)
+    J = kin.point_jacobian_along(idx[ib], r, pb, normal) - kin.point_jacobian_along(idx[ia], r, pa, normal)
+    return term.margin - dist, -J  # d distance = n·(J_b(p_b) − J_a(p_a)), through witness points or sphere centres
 
 
 @dataclass(repr=False)

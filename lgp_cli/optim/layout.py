@@ -9,6 +9,7 @@ pose); in a dynamic mode every slice has its own block. Frame indices are the sa
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -35,6 +36,11 @@ class Layout:
     ub: np.ndarray
     labels: list[str]  # one per entry of x, for reports
     quat_blocks: list[np.ndarray]  # x-indices (4,) of every free-joint quaternion
+
+    @cached_property
+    def home(self) -> Kinematics:
+        """The start configuration's kinematics (the prefix slices): the same at every evaluation."""
+        return forward(self.base)
 
     def robot_slice(self, s: int) -> slice:
         return slice(s * self.n_robot, (s + 1) * self.n_robot)
