@@ -199,3 +199,21 @@ def test_an_ordered_search_with_two_workers_applies_the_same_bounds_in_the_same_
                          for lv, r in n.results.items() if not r.status.startswith("implied"))
         orders.append([(node, level, ok) for _, node, level, ok in applied])
     assert orders[0] == orders[1] and len(orders[0]) > 10
+
+
+def test_search_bounds_hold_to_ten_times_the_tolerance_as_lgp_solve_configures_the_solver():
+    """`lgp solve` floors the keyframe levels' tolerance at the default (for a tighter --tolerance);
+    the search's pose and sequence bounds still hold up to ten times the tolerance, and the path
+    level keeps the tolerance itself."""
+    from lgp_cli.optim.nlp import SolverOptions
+
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    for tolerance, floor in ((1e-3, 1e-3), (1e-5, 1e-3)):
+        solver = SolverOptions(tolerance=tolerance, bound_tolerance=max(tolerance, SolverOptions.tolerance))
+        search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use",
+                        SearchOptions(max_depth=3, solver=solver))
+        pose = search._solver_for(search.root, ("pose",))
+        path = search._solver_for(search.root, ("pose", "sequence", "path"))
+        assert pose.bound_tolerance == max(10 * tolerance, floor)
+        assert path.tolerance == tolerance

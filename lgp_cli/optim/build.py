@@ -369,6 +369,49 @@ def _midpoints_in_collision(world: World, layout: Layout, spans: dict[int, set[f
     return out
 
 
+def chords_in_collision(world: World, problem: Problem, x: np.ndarray, tolerance: float
+                        ) -> dict[tuple[str, str], tuple[int, float]]:
+    """Pairs that penetrate deeper than `tolerance` halfway across a switch where a frame changes its
+    mode (a tool thrown or let go, an object grasped or placed), with that slice s (the switch at
+    s + 1) and the depth [m], as `lgp verify` measures them: it moves the frame's rigid group along the
+    chord of its world poses there (it rides on no parent across two modes), where `MidpointCollisions` holds it in slice s's tree, riding on the
+    hand: for a fast throw the two differ by centimetres, which the NLP cannot see (the chord is no
+    average of configurations). Other frames are where `MidpointCollisions` puts them."""
+    from ..kin.fk import forward
+
+    layout, T = problem.layout, problem.grid.T
+    _, spans = _intended(world, layout, problem.modes, problem.entries, problem.grid)
+    pk = PathKinematics(layout, x)
+    out: dict[tuple[str, str], tuple[int, float]] = {}
+    for seg in problem.modes.segments:
+        s = seg.start - 1
+        if seg.kind == "initial" or s < 0 or s + 1 >= T or layout.tree_of[s] == layout.tree_of[s + 1]:
+            continue
+        group = _group_frames(layout, s + 1, seg.frame)
+        j, start, end = layout.midpoint_columns(s)
+        kin = forward(layout.trees[j].model, 0.5 * (x[start] + x[end]))
+        either = spans[s] | spans[s + 1]
+        for a, b in _moving_pairs(world, layout.trees[layout.tree_of[s + 1]].model):
+            key = (a.frame, b.frame)
+            if (a.frame in group) == (b.frame in group) or key in out or frozenset(key) in either:
+                continue
+            (Ra, pa), (Rb, pb) = (_chord_pose(pk, s, sh.frame) if sh.frame in group else
+                                  (kin.rotation(sh.index)[0], kin.position(sh.index)[0]) for sh in (a, b))
+            d = DistanceQuery(a.geometry, b.geometry, 1e-6)(Ra, pa, Rb, pb).distance
+            if -d > tolerance:
+                out[key] = (s, -float(d))
+    return out
+
+
+def _chord_pose(pk: PathKinematics, s: int, frame: str) -> tuple[np.ndarray, np.ndarray]:
+    """A frame's world pose halfway between slices s and s + 1 along the chord (lerp, slerp)."""
+    from ..kin.so3 import matrix_to_quat, quat_to_matrix
+
+    q0, q1 = matrix_to_quat(pk.rot(frame, s)), matrix_to_quat(pk.rot(frame, s + 1))
+    q = q0 + (q1 if q0 @ q1 >= 0 else -q1)  # slerp halfway
+    return quat_to_matrix(q / np.linalg.norm(q)), 0.5 * (pk.pos(frame, s) + pk.pos(frame, s + 1))
+
+
 def _distance(world: World, frames: tuple[str, ...], slices: tuple[int, ...], name: str) -> Distance:
     a, b = (world.shape(f) for f in frames)
     return Distance(name, "eq", frames, slices, query=DistanceQuery(a.geometry, b.geometry, 1e-8))

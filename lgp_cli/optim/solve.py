@@ -22,6 +22,7 @@ from .build import (
     Settings,
     build_layout_for,
     build_problem,
+    chords_in_collision,
     collisions_missed,
     hard_collisions,
     hits_off_normal,
@@ -284,6 +285,12 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         if missed:  # honest: a collision the NLP never saw makes the level infeasible
             found = tuple(Violation("collision (unwatched)", pair, s, HARD_MARGIN) for pair, s in missed.items())
             result = replace(result, feasible=False, violations=found[:5] + result.violations)
+    chords = chords_in_collision(world, problem, x, options.tolerance) \
+        if result.feasible and hard_collisions(settings, level) else {}
+    if chords:  # honest: a thrown or released tool cuts through something between two slices
+        found = tuple(Violation("collision across a switch (between slices)", pair, s, depth)
+                      for pair, (s, depth) in chords.items())
+        result = replace(result, feasible=False, violations=found[:5] + result.violations)
     off = hits_off_normal(world, problem, x, options.tolerance) if result.feasible and level == "path" else []
     if off:  # honest: a blow the contact normal does not carry (a box struck near an edge)
         found = tuple(Violation("hit off the contact normal", frames, s, max(amounts)) for frames, s, *amounts in off)

@@ -117,7 +117,8 @@ class Search:
 
     def _solver_for(self, node: Node, levels: tuple[str, ...]) -> SolverOptions:
         solver = self.options.solver
-        solver = replace(solver, bound_tolerance=solver.bound_tolerance or BOUND_TOLERANCE * solver.tolerance)
+        # at least ten times the tolerance, whatever floor the caller set (`lgp solve` sets the default tolerance)
+        solver = replace(solver, bound_tolerance=max(solver.bound_tolerance or 0.0, BOUND_TOLERANCE * solver.tolerance))
         if levels[-1] != "path":
             return solver
         budget = min(self.options.path_budget * 3 ** self._attempts.get(node.id, 0), solver.max_seconds)
