@@ -28,6 +28,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/symbolic.py
 	$(BIN)/python benchmarks/optimize.py
+	$(BIN)/python benchmarks/skeletons.py
 	$(BIN)/python benchmarks/search.py
 	$(BIN)/python benchmarks/creation.py
 

@@ -18,6 +18,7 @@ from lgp_cli.lang.scene import load_scene
 from lgp_cli.logic.problem import make_problem
 from lgp_cli.logic.walk import follow, parse_decisions
 from lgp_cli.optim.build import Settings
+from lgp_cli.optim.nlp import SolverOptions
 from lgp_cli.optim.solve import optimize_skeleton
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -49,7 +50,7 @@ def main() -> None:
         world = World(scene)
         runs = [optimize_skeleton(world, scene_path, "domains/tool_use.g", [str(s.decision) for s in steps],
                                   [s.geometry for s in steps], settings=Settings(collisions=args.collisions),
-                                  build_up=True)
+                                  options=SolverOptions.as_lgp_solve(), build_up=True)
                 for _ in range(args.runs)]
         for i, level in enumerate(("pose", "sequence", "path")):
             results = [r.levels[i] for r in runs if len(r.levels) > i]

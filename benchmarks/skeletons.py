@@ -17,6 +17,7 @@ from lgp_cli.lang.domain import load_domain
 from lgp_cli.lang.scene import load_scene
 from lgp_cli.logic.problem import make_problem
 from lgp_cli.logic.walk import follow, parse_decisions
+from lgp_cli.optim.nlp import SolverOptions
 from lgp_cli.optim.solve import optimize_skeleton
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -58,7 +59,8 @@ def main() -> None:
         problem = make_problem(scene, load_domain(ROOT / "domains" / domain_name))
         steps = follow(problem.logic, problem.start, parse_decisions(text))
         plan = optimize_skeleton(World(scene), scene_path, domain_name, [str(s.decision) for s in steps],
-                                 [s.geometry for s in steps], build_up=True)
+                                 [s.geometry for s in steps], options=SolverOptions.as_lgp_solve(),
+                                 build_up=True)
         seconds = {r.level: f"{r.seconds:.2f}" for r in plan.levels}
         failing = next((r for r in plan.levels if not r.feasible), None)
         worst = failing.violations[0] if failing is not None and failing.violations else None

@@ -186,9 +186,7 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
     settings = Settings(steps=steps, collisions=collisions, friction=friction,
                         durations={**problem.domain.durations, **table},
                         overlap=weights.get("overlap", OVERLAP_WEIGHT))
-    # the keyframe levels only seed the path: a tolerance tighter than the default is the path's alone
-    options = SolverOptions(tolerance=tolerance, max_seconds=max_seconds, polish=polish,
-                            bound_tolerance=max(tolerance, SolverOptions.tolerance))
+    options = SolverOptions.as_lgp_solve(tolerance, max_seconds=max_seconds, polish=polish)
     target = Path(outdir) if outdir else Path("lgp-out") / Path(scene).stem
     if skeleton_text is None:
         import os

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -402,6 +404,12 @@ def test_a_bound_tolerance_loosens_the_keyframe_levels_only(throw_setup):
     results = {level: solve_nlp(problem.nlp, level, problem.layout.x0, options)[1] for level in ("pose", "path")}
     assert results["pose"].feasible and results["pose"].tolerance == 2 * v
     assert not results["path"].feasible and results["path"].tolerance == v / 2
+    # `bound_accept` widens the verdict only: the keyframe solve still aims at its tolerance
+    strict = SolverOptions(tolerance=v / 2, bound_tolerance=v / 2, max_seconds=0.0)
+    _, aimed, _ = solve_nlp(problem.nlp, "pose", problem.layout.x0, strict)
+    _, accepted, _ = solve_nlp(problem.nlp, "pose", problem.layout.x0, replace(strict, bound_accept=2 * v))
+    assert not aimed.feasible and accepted.feasible and accepted.tolerance == 2 * v
+    assert accepted.iterations == aimed.iterations and accepted.cost == aimed.cost
 
 
 @pytest.mark.parametrize("problem_file, skeleton, flight", [("problem-04.g", HIT_SLIDE, False),

@@ -210,7 +210,7 @@ def test_search_bounds_hold_to_ten_times_the_tolerance_as_lgp_solve_configures_t
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
     for tolerance, floor in ((1e-3, 1e-3), (1e-5, 1e-3)):
-        solver = SolverOptions(tolerance=tolerance, bound_tolerance=max(tolerance, SolverOptions.tolerance))
+        solver = SolverOptions.as_lgp_solve(tolerance)
         search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use",
                         SearchOptions(max_depth=3, solver=solver))
         pose = search._solver_for(search.root, ("pose",))

@@ -57,11 +57,11 @@ def matrix_to_quat(R: np.ndarray) -> np.ndarray:
     # the largest of 4w², 4x², 4y², 4z² (from the diagonal) is divided by: no cancellation in any row
     big = 2.0 * np.sqrt(np.maximum(1.0 + np.choose(k, (tr, d0 - d1 - d2, d1 - d0 - d2, d2 - d0 - d1)), 1e-300))
     a21, a12, a02, a20, a10, a01 = m[:, 2, 1], m[:, 1, 2], m[:, 0, 2], m[:, 2, 0], m[:, 1, 0], m[:, 0, 1]
-    terms = np.stack((  # (4 components, 4 cases): component c in case k, times big (or big² / 4 on the diagonal)
+    terms = np.stack((  # [case k, component c, row]: the component times big (the largest one is big² / 4)
         (0.25 * big * big, a21 - a12, a02 - a20, a10 - a01),
         (a21 - a12, 0.25 * big * big, a01 + a10, a02 + a20),
         (a02 - a20, a01 + a10, 0.25 * big * big, a12 + a21),
-        (a10 - a01, a02 + a20, a12 + a21, 0.25 * big * big)))  # (4 cases, 4 components, rows)
+        (a10 - a01, a02 + a20, a12 + a21, 0.25 * big * big)))
     q = terms[k, :, np.arange(len(k))] / big[:, None]
     q *= np.where(q[:, :1] < 0, -1.0, 1.0)
     q /= np.linalg.norm(q, axis=1, keepdims=True)

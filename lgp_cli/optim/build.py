@@ -374,9 +374,10 @@ def chords_in_collision(world: World, problem: Problem, x: np.ndarray, tolerance
     """Pairs that penetrate deeper than `tolerance` halfway across a switch where a frame changes its
     mode (a tool thrown or let go, an object grasped or placed), with that slice s (the switch at
     s + 1) and the depth [m], as `lgp verify` measures them: it moves the frame's rigid group along the
-    chord of its world poses there (it rides on no parent across two modes), where `MidpointCollisions` holds it in slice s's tree, riding on the
-    hand: for a fast throw the two differ by centimetres, which the NLP cannot see (the chord is no
-    average of configurations). Other frames are where `MidpointCollisions` puts them."""
+    chord of its world poses there (it rides on no parent across two modes), where `MidpointCollisions`
+    holds it in slice s's tree, riding on the hand. For a fast throw the two differ by centimetres,
+    which the NLP cannot see (the chord is no average of configurations). Other frames are where
+    `MidpointCollisions` puts them."""
     from ..kin.fk import forward
 
     layout, T = problem.layout, problem.grid.T

@@ -237,8 +237,18 @@ class SolverOptions:
     verbose: bool = False
     dampings: tuple[float, ...] = (1.0,)  # Levenberg–Marquardt damping of the IPOPT polish's Hessian
     polish: bool = False  # refine a feasible augmented-Lagrangian solution with IPOPT (costs ~1 % less, takes longer)
-    bound_tolerance: float | None = None  # if set, the pose and sequence levels are feasible up to this
-    # violation (the search's bounds, which only prune and seed the path level); the path level keeps `tolerance`
+    bound_tolerance: float | None = None  # if set, the pose and sequence levels solve to this tolerance and
+    # are feasible up to it (the search's bounds, which only prune and seed the path level); the path keeps `tolerance`
+    bound_accept: float | None = None  # if larger, the pose and sequence levels are feasible up to this violation
+    # while they still solve to `bound_tolerance`: a keyframe solve that stalls just short still seeds the path
+
+    @classmethod
+    def as_lgp_solve(cls, tolerance: float = 1e-3, **kwargs) -> SolverOptions:
+        """The options `lgp solve` runs with: the keyframe levels only seed the path, so a tolerance
+        tighter than the default is the path's alone, and they hold up to ten times the tolerance,
+        as the search's bounds do."""
+        return cls(tolerance=tolerance, bound_tolerance=max(tolerance, cls.tolerance), bound_accept=10 * tolerance,
+                   **kwargs)
 
 
 # Keyframe problems are small and often infeasible (the search's bounds): there the augmented
@@ -254,10 +264,11 @@ def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
     Infeasibility is a result (LevelResult.feasible False). Returns the AuLa multipliers as well."""
     from .aula import AulaOptions, solve_aula
 
-    accept = options.bound_tolerance if options.bound_tolerance and level != "path" else options.tolerance
-    keyframes = {} if level == "path" else KEYFRAME_AULA
-    first = solve_aula(nlp, x0, AulaOptions(tolerance=accept * 0.1, max_seconds=options.max_seconds, **keyframes),
-                       warm)
+    keyframe = level != "path"
+    aim = options.bound_tolerance if options.bound_tolerance and keyframe else options.tolerance
+    accept = max(aim, options.bound_accept or 0.0) if keyframe else aim
+    keyframes = KEYFRAME_AULA if keyframe else {}
+    first = solve_aula(nlp, x0, AulaOptions(tolerance=aim * 0.1, max_seconds=options.max_seconds, **keyframes), warm)
     max_eq, max_ineq, worst = nlp.violations(first.x)
     feasible = max_eq <= accept and max_ineq <= accept
     timed_out = first.timed_out and not feasible
