@@ -55,9 +55,9 @@ class AulaResult:
 DENSE_LIMIT = 200  # variables: below this (the keyframe levels) dense linear algebra beats scipy.sparse's overhead
 
 
-def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: float
+def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: float, dense: bool
              ) -> tuple[np.ndarray, np.ndarray | sp.csr_matrix, float]:
-    """The augmented Lagrangian as one residual vector (r, its Jacobian, dense for small problems) and
+    """The augmented Lagrangian as one residual vector (r, its Jacobian, a numpy array if `dense`) and
     its value."""
     ev = nlp.evaluate(x)
     r_c, d_c = ev["sos"]
@@ -73,7 +73,7 @@ def _stacked(nlp: NLP, x: np.ndarray, lam_h: np.ndarray, lam_g: np.ndarray, mu: 
     cols = np.concatenate((gc.cols, gh.cols, gg.cols[on]))
     data = np.concatenate((d_c, sq * d_h, sq * d_g[on]))
     shape = (gc.m + gh.m + gg.m, nlp.n)
-    if nlp.n <= DENSE_LIMIT:
+    if dense:
         J = np.zeros(shape)
         J[rows, cols] = data  # (row, column) pairs are unique within each group, and groups take their own rows
     else:
@@ -108,6 +108,7 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
     else:
         (lam_h, lam_g), mu = warm.arrays(nlp), warm.mu
     steps = 0
+    dense = nlp.n <= DENSE_LIMIT
     damping = 1e-2
     max_eq = max_ineq = np.inf
     stalled, best = 0, np.inf
@@ -115,9 +116,8 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
         damping = min(damping, options.damping_cap)  # a new λ and μ: forget how hard the last problem was
         last = None
         for _ in range(options.inner):
-            r, J, f = _stacked(nlp, x, lam_h, lam_g, mu)
+            r, J, f = _stacked(nlp, x, lam_h, lam_g, mu, dense)
             grad = J.T @ r
-            dense = isinstance(J, np.ndarray)
             JtJ = J.T @ J if dense else (J.T @ J).tocsc()
             accepted, grow = False, 2.0
             for _ in range(12):  # Levenberg–Marquardt, damping by the gain ratio (Nielsen's rule)

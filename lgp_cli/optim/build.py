@@ -80,6 +80,14 @@ class Problem:
     watched: dict = field(default_factory=dict)  # collision pair -> the slices where the NLP constrains it
     entries: list = field(default_factory=list)
     world: World | None = field(default=None, repr=False)  # keeps the coal geometries the terms query alive
+    contacts: tuple | None = field(default=None, repr=False)  # `_intended`'s (intended, spans), once computed
+
+    def intended(self) -> tuple[dict[int, set[frozenset]], dict[int, set[frozenset]]]:
+        """Per slice, the pairs that may touch and those of the spans (`_intended`), computed once: the
+        collision terms and every re-check after the solve read them."""
+        if self.contacts is None:
+            self.contacts = _intended(self.world, self.layout, self.modes, self.entries, self.grid)
+        return self.contacts
 
     def __repr__(self) -> str:
         return f"Problem({self.grid!r}, {self.nlp!r})"
@@ -266,18 +274,18 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
         terms.extend(_hit_directions(world, entries, grid, modes, settings))
         terms.extend(_slides_on_tables(world, grid, modes, pinned))
     terms.extend(no_jumps)
-    collision_terms = _collisions(world, layout, modes, entries, grid, settings, level, keep_pairs)
+    contacts = _intended(world, layout, modes, entries, grid) if _collision_mode(settings, level) != "off" else None
+    collision_terms = _collisions(world, layout, contacts, grid, settings, level, keep_pairs)
     terms.extend(collision_terms)
-    problem = Problem(grid, modes, layout, terms, NLP(layout, terms), world=world)
+    problem = Problem(grid, modes, layout, terms, NLP(layout, terms), entries=entries, world=world, contacts=contacts)
     problem.watched = {pair: frozenset(slices) for t in collision_terms if isinstance(t, Collisions)
                        for pair, slices in zip(t.pairs, t.pair_slices)}
-    problem.entries = entries
     return problem
 
 
 def hard_collisions(settings: Settings, level: str) -> bool:
     """Whether collisions are hard inequalities at this level."""
-    return settings.collisions == "hard" or (settings.collisions == "auto" and level == "path")
+    return _collision_mode(settings, level) == "hard"
 
 
 def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: Settings,
@@ -286,7 +294,7 @@ def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: S
     watch them (or penetrating between slices), with the first slice where that happens."""
     if not hard_collisions(settings, level):
         return {}
-    intended, spans = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
+    intended, spans = problem.intended()
     near = _pairs_for_slices(world, problem.layout, intended, x, HARD_MARGIN * 0.5)
     missed = {}
     for pair, slices in near.items():
@@ -381,7 +389,7 @@ def chords_in_collision(world: World, problem: Problem, x: np.ndarray, tolerance
     from ..kin.fk import forward
 
     layout, T = problem.layout, problem.grid.T
-    _, spans = _intended(world, layout, problem.modes, problem.entries, problem.grid)
+    _, spans = problem.intended()
     pk = PathKinematics(layout, x)
     out: dict[tuple[str, str], tuple[int, float]] = {}
     for seg in problem.modes.segments:
@@ -515,14 +523,19 @@ def _slides_on_tables(world: World, grid: TimeGrid, modes: ModePlan, pinned: set
     return out
 
 
-def _collisions(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry], grid: TimeGrid,
-                settings: Settings, level: str, keep: frozenset = frozenset()) -> list[Term]:
-    mode = settings.collisions
-    if mode == "auto":
-        mode = "hard" if level == "path" else "penalty" if level == "sequence" else "off"
+def _collision_mode(settings: Settings, level: str) -> str:
+    """off | penalty | hard: `auto` is a penalty at the sequence level and hard on the path."""
+    if settings.collisions != "auto":
+        return settings.collisions
+    return "hard" if level == "path" else "penalty" if level == "sequence" else "off"
+
+
+def _collisions(world: World, layout: Layout, contacts: tuple | None, grid: TimeGrid, settings: Settings,
+                level: str, keep: frozenset = frozenset()) -> list[Term]:
+    mode = _collision_mode(settings, level)
     if mode == "off":
         return []
-    intended, spans = _intended(world, layout, modes, entries, grid)
+    intended, spans = contacts
     watch = _pairs_for_slices(world, layout, intended, layout.x0, PRUNE_DISTANCE, keep)
     if not watch:
         return []

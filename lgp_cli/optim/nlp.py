@@ -229,6 +229,10 @@ class Multipliers:
         return f"Multipliers({len(self.eq)} eq, {len(self.ineq)} ineq, mu={self.mu:g})"
 
 
+BOUND_SLACK = 10  # the pose and sequence levels hold up to this many times the tolerance: they only prune
+# (the search's bounds) and seed the path level, and a local solve that stalls a millimetre short is no proof
+
+
 @dataclass(frozen=True)
 class SolverOptions:
     tolerance: float = 1e-3  # feasibility tolerance on |h| and max(g, 0) [m, rad, ...]
@@ -247,8 +251,8 @@ class SolverOptions:
         """The options `lgp solve` runs with: the keyframe levels only seed the path, so a tolerance
         tighter than the default is the path's alone, and they hold up to ten times the tolerance,
         as the search's bounds do."""
-        return cls(tolerance=tolerance, bound_tolerance=max(tolerance, cls.tolerance), bound_accept=10 * tolerance,
-                   **kwargs)
+        return cls(tolerance=tolerance, bound_tolerance=max(tolerance, cls.tolerance),
+                   bound_accept=BOUND_SLACK * tolerance, **kwargs)
 
 
 # Keyframe problems are small and often infeasible (the search's bounds): there the augmented

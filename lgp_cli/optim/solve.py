@@ -13,7 +13,7 @@ from functools import partial
 
 import numpy as np
 
-from ..kin.model import KinModel
+from ..kin.pairs import robot_of
 from ..kin.world import World
 from ..lang.vocabulary import GeoLiteral
 from .build import (
@@ -63,7 +63,7 @@ def transfer(prev: Problem | _Variables, x_prev: np.ndarray, layout: Layout, mod
     grippers = set()  # robot frames (or frames below one) that hold an object in a stable mode
     if held_as_at_home:
         grippers = {seg.parent for seg in new.modes.segments if seg.kind == "stable" and seg.parent is not None
-                    and (seg.parent in base.robot_frames or _on_robot(base, seg.parent))}
+                    and robot_of(base, base.index[seg.parent]) is not None}
     robot = base.robot_frames | _robot_frames(new)
     x = new.layout.x0.copy()
     nr = new.layout.n_robot
@@ -129,9 +129,8 @@ def trajectory_of(world: World, problem: Problem, x: np.ndarray) -> Trajectory:
     nr = layout.n_robot
     names = tuple(label for b in layout.base.blocks if b.start < nr for label in b.labels)
     joints = np.vstack((layout.base.q0[:nr], layout.robot_joints(x)))
-    robot_links = world.model.robot_frames
     movable = [f.name for f in world.scene.frames.values()
-               if f.shape is not None and f.name not in robot_links and not _on_robot(world.model, f.name)]
+               if f.shape is not None and robot_of(world.model, world.model.index[f.name]) is None]
     objects = {}
     from ..kin.so3 import matrix_to_quat
 
@@ -144,16 +143,6 @@ def trajectory_of(world: World, problem: Problem, x: np.ndarray) -> Trajectory:
     modes = tuple(ModeSegment(m.frame, m.kind, m.parent, m.start + 1, m.end + 1) for m in problem.modes.segments)
     return Trajectory(np.concatenate(([0.0], grid.times)), names, joints, objects, modes, (),
                       tuple(k + 1 for k in grid.keyframes))
-
-
-def _on_robot(model: KinModel, frame: str) -> bool:
-    """Whether `frame` hangs below a robot link in `model`'s tree (a gripper, the robot's shapes)."""
-    i = int(model.parent[model.index[frame]])
-    while i >= 0:
-        if model.frames[i].name in model.robot_frames:
-            return True
-        i = int(model.parent[i])
-    return False
 
 
 def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
@@ -282,20 +271,26 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         result = replace(result, seconds=result.seconds + seconds, iterations=result.iterations + iterations)
     else:
         missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
-        if missed:  # honest: a collision the NLP never saw makes the level infeasible
-            found = tuple(Violation("collision (unwatched)", pair, s, HARD_MARGIN) for pair, s in missed.items())
-            result = replace(result, feasible=False, violations=found[:5] + result.violations)
-    chords = chords_in_collision(world, problem, x, options.tolerance) \
-        if result.feasible and hard_collisions(settings, level) else {}
-    if chords:  # honest: a thrown or released tool cuts through something between two slices
-        found = tuple(Violation("collision across a switch (between slices)", pair, s, depth)
-                      for pair, (s, depth) in chords.items())
-        result = replace(result, feasible=False, violations=found[:5] + result.violations)
-    off = hits_off_normal(world, problem, x, options.tolerance) if result.feasible and level == "path" else []
-    if off:  # honest: a blow the contact normal does not carry (a box struck near an edge)
-        found = tuple(Violation("hit off the contact normal", frames, s, max(amounts)) for frames, s, *amounts in off)
-        result = replace(result, feasible=False, violations=found + result.violations)
+        # honest: a collision the NLP never saw makes the level infeasible
+        result = _infeasible_by(result, [Violation("collision (unwatched)", pair, s, HARD_MARGIN)
+                                         for pair, s in missed.items()])
+    if result.feasible and hard_collisions(settings, level):  # a thrown tool through something, between slices
+        chords = chords_in_collision(world, problem, x, options.tolerance)
+        result = _infeasible_by(result, [Violation("collision across a switch (between slices)", pair, s, depth)
+                                         for pair, (s, depth) in chords.items()])
+    if result.feasible and level == "path":  # a blow the contact normal does not carry (a box struck near an edge)
+        off = hits_off_normal(world, problem, x, options.tolerance)
+        result = _infeasible_by(result, [Violation("hit off the contact normal", frames, s, max(amounts))
+                                         for frames, s, *amounts in off])
     return problem, x, result
+
+
+def _infeasible_by(result: LevelResult, found: list[Violation]) -> LevelResult:
+    """The result, infeasible with the worst of `found` first, if a check after the solve found any."""
+    if not found:
+        return result
+    found = sorted(found, key=lambda v: -v.amount)[:5]
+    return replace(result, feasible=False, violations=tuple(found) + result.violations)
 
 
 def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sharpened: bool = False):

@@ -21,15 +21,13 @@ from dataclasses import dataclass, field, replace
 from ..kin.world import World
 from ..logic.engine import Logic, State
 from ..optim.build import Settings
-from ..optim.nlp import SolverOptions
+from ..optim.nlp import BOUND_SLACK, SolverOptions
 from ..optim.result import LevelResult, Plan
 from ..optim.solve import optimize_skeleton
 from .tree import Node
 
 EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
 TASKS_PER_WORKER = 2  # bounds submitted ahead per worker process
-BOUND_TOLERANCE = 10  # pose and sequence bounds hold up to this many times the tolerance (a local solve
-# that stalls a millimetre short is no proof); a solution is still judged at the tolerance, at the path level
 PREFIX_WORTH = 3  # a failed goal's prefix gets its own pose bound if it has this many undecided goals below
 
 
@@ -117,8 +115,8 @@ class Search:
 
     def _solver_for(self, node: Node, levels: tuple[str, ...]) -> SolverOptions:
         solver = self.options.solver
-        # at least ten times the tolerance, whatever floor the caller set (`lgp solve` sets the default tolerance)
-        solver = replace(solver, bound_tolerance=max(solver.bound_tolerance or 0.0, BOUND_TOLERANCE * solver.tolerance))
+        # solved to ten times the tolerance (BOUND_SLACK), whatever floor the caller set (`lgp solve`: the default)
+        solver = replace(solver, bound_tolerance=max(solver.bound_tolerance or 0.0, BOUND_SLACK * solver.tolerance))
         if levels[-1] != "path":
             return solver
         budget = min(self.options.path_budget * 3 ** self._attempts.get(node.id, 0), solver.max_seconds)
