@@ -176,18 +176,19 @@ def test_the_parts_of_a_held_hook_move_rigidly_between_slices_in_lgp_verify(solv
     assert moved > 0.3  # the hook does swing round
 
 
-THROW_AWAY = "(grasp baxterR stick) (push stickTip redBall table1) (throw baxterR stick) (grasp baxterL redBall)"
+THROW_AWAY = "(grasp baxterR stick) (push stick redBall table1) (throw baxterR stick) (grasp baxterL redBall)"
 
 
 def test_a_tool_thrown_through_the_other_hand_is_infeasible_by_the_amount_lgp_verify_finds(tmp_path: Path):
     """Across the switch where the stick leaves the hand, `lgp verify` moves it along the chord of its
-    world poses; the NLP's midpoints keep it in the hand. On 01's push-then-throw-away skeleton that
-    chord cuts through the left gripper, and the search used to report such plans as solutions: the
-    optimizer now checks the chord too, and finds the pair and depth that `lgp verify` fails on."""
+    world poses; the NLP's midpoints keep it in the hand. On 03's push-then-throw-away skeleton that
+    chord cuts through the left gripper, and the search used to report such plans (on 01 and 03) as
+    solutions: the optimizer now checks the chord too, and finds the pair and depth that `lgp verify`
+    fails on."""
     import re
 
     out = tmp_path / "throw-away"
-    solved = run("solve", SCENES / "tool_use" / "problem-01.g", DOMAINS / "tool_use.g", "--skeleton", THROW_AWAY,
+    solved = run("solve", SCENES / "tool_use" / "problem-03.g", DOMAINS / "tool_use.g", "--skeleton", THROW_AWAY,
                  "-o", out)
     path = json.loads((out / "plan.json").read_text())["levels"][-1]
     chord = [v for v in path["violations"] if v["feature"].startswith("collision across a switch")]

@@ -182,11 +182,11 @@ def test_a_path_whose_second_start_guess_ran_out_of_time_is_undecided(monkeypatc
     real, calls = solve._solve_level, []
 
     def first_fails_second_times_out(*args):
-        problem, x, result = real(*args)
+        problem, x, result, multipliers = real(*args)
         calls.append(result.level)
         if result.level != "path":
-            return problem, x, result
-        return problem, x, replace(result, feasible=False, timed_out=len(calls) > 3)
+            return problem, x, result, multipliers
+        return problem, x, replace(result, feasible=False, timed_out=len(calls) > 3), multipliers
 
     monkeypatch.setattr(solve, "_solve_level", first_fails_second_times_out)
     plan = optimize_skeleton(world, "p05", "d", [str(s.decision) for s in steps], [s.geometry for s in steps])
@@ -196,32 +196,35 @@ def test_a_path_whose_second_start_guess_ran_out_of_time_is_undecided(monkeypatc
     assert "no time left for the second start guess" in path.status
 
 
-@pytest.mark.parametrize("problem_file, skeleton, order", [
-    ("problem-05.g", THROW, [True, False]),
-    ("problem-01.g", "(grasp baxterR stick) (hitSlide stickTip redBall table1) (grasp baxterL redBall)", [False, True]),
+@pytest.mark.parametrize("problem_file, skeleton", [
+    ("problem-05.g", THROW),
+    ("problem-01.g", "(grasp baxterR stick) (hitSlide stickTip redBall table1) (grasp baxterL redBall)"),
 ])
-def test_a_path_with_a_hit_starts_from_the_grasped_tool_and_others_from_tools_held_as_at_home(
-        monkeypatch, problem_file: str, skeleton: str, order: list):
-    """A hit's blow is one slice, so its path starts with the tool where the coarser level grasped
-    it; every other path starts with tools held as at home, and each tries the other guess second."""
+def test_a_path_starts_from_the_tool_as_grasped_before_and_then_from_tools_held_as_at_home(
+        monkeypatch, problem_file: str, skeleton: str):
+    """A path starts with each tool where the coarser level grasped it, and if that fails, with tools
+    held as the grasp holds them at home; if both fail, the sequence level is solved again without
+    the pose level's multipliers, and the path once more from there."""
     from dataclasses import replace
 
     import lgp_cli.optim.solve as solve
 
     world, steps = world_and_steps(problem_file, skeleton)
-    real, guesses = solve._solve_level, []
+    real, guesses, sequences = solve._solve_level, [], []
 
-    def path_fails(world, entries, names, level, settings, options, start_guess, budget):
+    def path_fails(world, entries, names, level, settings, options, start_guess, budget, warm=None):
         if level != "path":
-            return real(world, entries, names, level, settings, options, start_guess, budget)
+            sequences.extend([warm is not None] if level == "sequence" else [])
+            return real(world, entries, names, level, settings, options, start_guess, budget, warm)
         guesses.append(start_guess.keywords.get("held_as_at_home", False))
-        problem, x, result = real(world, entries, names, "sequence", settings, options, None, budget)
-        return problem, x, replace(result, level="path", feasible=False)
+        problem, x, result, multipliers = real(world, entries, names, "sequence", settings, options, None, budget)
+        return problem, x, replace(result, level="path", feasible=False), multipliers
 
     monkeypatch.setattr(solve, "_solve_level", path_fails)
     plan = optimize_skeleton(world, "p", "d", [str(s.decision) for s in steps], [s.geometry for s in steps],
                              build_up=True)
-    assert plan.levels[1].feasible and guesses == order
+    assert plan.levels[1].feasible and guesses == [False, True, False, True] and sequences == [True, False]
+    assert "the same from the sequence level solved afresh" in plan.levels[-1].status
 
 
 def test_a_slide_stays_on_its_table_at_the_keyframes():
@@ -277,6 +280,35 @@ def test_collision_broad_phase_is_a_lower_bound_with_an_exact_jacobian(push_path
     finally:
         term.broad = 0.05
         term._plans.clear()
+
+
+def test_rows_the_bounding_boxes_skip_are_inactive_lower_bounds_and_leave_a_penalty_unchanged(push_path):
+    """Above a wide table bounding spheres overlap, so the box gap decides which rows skip coal. A
+    skipped row reports `broad` as its distance: no more than coal's, beyond the margin, no gradient.
+    With a penalty (broad = its margin) every row is then exactly what coal's distance gives."""
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.features import Collisions
+
+    layout = push_path.layout
+    (term,) = [t for t in push_path.terms if isinstance(t, Collisions)]
+    boxes = term.boxes
+    x = layout.x0 + 0.05 * np.random.default_rng(7).standard_normal(layout.n)  # the stick lifted off the table
+    pk = PathKinematics(layout, x)
+    try:
+        with_boxes, blocks = term.evaluate(pk)
+        term.boxes = boxes[:0]
+        exact = term.values(pk)  # margin − d: coal wherever the spheres are within `broad`
+        skipped = with_boxes != exact
+        assert skipped.any()
+        assert np.all(with_boxes[skipped] >= exact[skipped] - 1e-12)  # conservative
+        assert np.all(with_boxes[skipped] < 0)  # inactive: farther apart than the margin
+        assert not any(J[np.isin(rows, np.nonzero(skipped)[0])].any() for rows, _, J in blocks)  # no gradient
+        term.kind, term.margin = "sos", term.broad  # a penalty whose margin is its broad phase
+        penalty_exact = term.values(pk)
+        term.boxes = boxes
+        assert np.array_equal(term.values(pk), penalty_exact)
+    finally:
+        term.boxes, term.kind, term.margin = boxes, "ineq", 0.002
 
 
 @pytest.mark.parametrize("broad", [0.05, -np.inf])
@@ -513,6 +545,25 @@ def test_a_re_solve_continues_from_the_multipliers_by_row_name(throw_setup):
     lam_h, lam_g = state.arrays(big)
     np.testing.assert_array_equal(lam_h, np.arange(1, len(keys) + 1))
     assert lam_g.shape == (big.m_ineq,) and not lam_g.any()
+
+
+def test_the_sequence_level_continues_the_pose_levels_multipliers_also_from_an_earlier_plan():
+    """The sequence level has the pose level's constraint rows and starts from their multipliers and
+    penalty, whether the pose level was solved in the same call or comes from the search's cache."""
+    from dataclasses import replace as copy_with
+
+    world, steps = world_and_steps("problem-01.g", PUSH)
+    actions, geometry = [str(s.decision) for s in steps], [s.geometry for s in steps]
+    both = optimize_skeleton(world, "p01", "tool_use", actions, geometry, levels=("pose", "sequence"))
+    pose = optimize_skeleton(world, "p01", "tool_use", actions, geometry, levels=("pose",))
+    assert pose.feasible and set(both.multipliers) == {"pose", "sequence"}
+    assert pose.multipliers["pose"].mu > 100.0  # past the initial penalty
+    again = optimize_skeleton(world, "p01", "tool_use", actions, geometry, levels=("pose", "sequence"), earlier=pose)
+    np.testing.assert_array_equal(again.solutions["sequence"], both.solutions["sequence"])
+    cold = optimize_skeleton(world, "p01", "tool_use", actions, geometry, levels=("pose", "sequence"),
+                             earlier=copy_with(pose, multipliers={}))
+    assert both.feasible and cold.feasible
+    assert both.levels[1].iterations < cold.levels[1].iterations  # it need not win back what it traded away
 
 
 ATTACH = "(grasp baxterL shaftA) (attach endA baseB baxterL)"

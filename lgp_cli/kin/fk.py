@@ -58,6 +58,11 @@ class Kinematics:
     def slices(self) -> int:
         return self.q.shape[0]
 
+    def rows(self, start: int, stop: int) -> Kinematics:
+        """Slices start .. stop − 1 alone (views, no copies): one forward call can serve several uses."""
+        return Kinematics(self.model, self.q[start:stop], self.links[:, start:stop], self.omega[:, start:stop],
+                          self.lin[:, start:stop])
+
     # -- poses -------------------------------------------------------------------------
     def _poses(self, idx: np.ndarray) -> np.ndarray:
         """(K, S, 3, 4): [R | p] of frames idx."""

@@ -185,20 +185,32 @@ def _pairs_for_slices(world: World, layout: Layout, intended: dict[int, set[froz
         pairs = _moving_pairs(world, tree.model)
         if not pairs:
             continue  # only shapes that do not move in this tree
+        keys = [(a.frame, b.frame) for a, b in pairs]
+        column = {frozenset(key): p for p, key in enumerate(keys)}
+        slices = np.arange(tree.first, tree.last + 1)
+        free = np.ones((len(slices), len(pairs)), dtype=bool)  # not an intended contact at that slice
+        for r, s in enumerate(slices):
+            for pair in intended[s]:
+                p = column.get(pair)
+                if p is not None:
+                    free[r, p] = False
+        seen = free.any(axis=0)
+        first = np.argmax(free, axis=0)
+        for p in sorted(np.nonzero(seen)[0], key=lambda p: (first[p], p)):  # the order pairs first appear in
+            candidates.setdefault(keys[p], []).extend(slices[free[:, p]].tolist())
+        if prune is None:
+            continue
         kin = pk.kins[j]
         R, P = kin.rot, kin.pos  # (S_j, F, 3, 3), (S_j, F, 3)
-        gap = np.full((len(R), len(pairs)), -np.inf) if prune is None else _box_gaps(pairs, R, P, boxes)
-        for r, s in enumerate(range(tree.first, tree.last + 1)):
-            for p, (a, b) in enumerate(pairs):
-                key = (a.frame, b.frame)
-                if frozenset(key) in intended[s]:
-                    continue
-                candidates.setdefault(key, []).append(s)
-                if prune is None or key in keep or gap[r, p] > prune:
-                    continue
-                q = queries.get(key) or queries.setdefault(key, DistanceQuery(a.geometry, b.geometry, 1e-6))
-                if q(R[r, a.index], P[r, a.index], R[r, b.index], P[r, b.index]).distance <= prune:
-                    close.setdefault(key, []).append(s)
+        kept = np.array([key in keep for key in keys])
+        ask = free & (_box_gaps(pairs, R, P, boxes) <= prune) & ~kept[None]  # coal for these
+        near = np.zeros_like(free)
+        for r, p in zip(*np.nonzero(ask)):
+            a, b = pairs[p]
+            q = queries.get(keys[p]) or queries.setdefault(keys[p], DistanceQuery(a.geometry, b.geometry, 1e-6))
+            near[r, p] = q(R[r, a.index], P[r, a.index], R[r, b.index], P[r, b.index]).distance <= prune
+        for p in np.nonzero(near.any(axis=0))[0]:
+            close.setdefault(keys[p], []).extend(slices[near[:, p]].tolist())
     if prune is None:
         return candidates
     return {key: slices if key in keep else close[key]
@@ -540,18 +552,20 @@ def _collisions(world: World, layout: Layout, contacts: tuple | None, grid: Time
     if not watch:
         return []
     pairs = list(watch)
-    queries, spheres = [], np.empty((len(pairs), 2, 4))
+    queries, spheres, boxes = [], np.empty((len(pairs), 2, 4)), np.empty((len(pairs), 2, 6))
     for p, (a, b) in enumerate(pairs):
         qa, qb = world.shape(a), world.shape(b)
         queries.append(DistanceQuery(qa.geometry, qb.geometry, 1e-6))
         for side, shape in enumerate((qa, qb)):
             centre, radius = bounding_sphere(shape.geometry)
             spheres[p, side] = (*centre, radius)
+            boxes[p, side] = bounding_box(shape.geometry)
     pair_slices = [tuple(watch[pair]) for pair in pairs]
     slices = tuple(s for ss in pair_slices for s in ss)
     if mode == "hard":
         terms: list[Term] = [Collisions("collision", "ineq", (), slices, pairs=pairs, pair_slices=pair_slices,
-                                        queries=queries, spheres=spheres, margin=HARD_MARGIN, broad=BROAD_PHASE)]
+                                        queries=queries, spheres=spheres, boxes=boxes, margin=HARD_MARGIN,
+                                        broad=BROAD_PHASE)]
         # between slices: a pair watched at slice s is watched halfway to s − 1 and to s + 1, unless
         # either end is in the span of one of its intended contacts (as `lgp verify` has it)
         def between(pair: tuple[str, str], m: int) -> bool:
@@ -564,11 +578,13 @@ def _collisions(world: World, layout: Layout, contacts: tuple | None, grid: Time
             mid_slices = tuple(max(m, 0) for p in keep_p for m in intervals[p])
             terms.append(MidpointCollisions("collision between slices", "ineq", (), mid_slices,
                                             pairs=[pairs[p] for p in keep_p], queries=[queries[p] for p in keep_p],
-                                            spheres=spheres[keep_p], margin=HARD_MARGIN, broad=BROAD_PHASE,
+                                            spheres=spheres[keep_p], boxes=boxes[keep_p], margin=HARD_MARGIN,
+                                            broad=BROAD_PHASE,
                                             intervals=[intervals[p] for p in keep_p]))
         return terms
     return [Collisions("collision", "sos", (), slices, scale=PENALTY_SCALE, pairs=pairs, pair_slices=pair_slices,
-                       queries=queries, spheres=spheres, margin=PENALTY_MARGIN, broad=PENALTY_MARGIN)]
+                       queries=queries, spheres=spheres, boxes=boxes, margin=PENALTY_MARGIN,
+                       broad=PENALTY_MARGIN)]
 
 
 def bounding_sphere(geometry) -> tuple[np.ndarray, float]:

@@ -19,7 +19,8 @@ class PathKinematics:
     def __init__(self, layout: Layout, x: np.ndarray) -> None:
         self.layout = layout
         self.x = x
-        self.kins: list[Kinematics] = layout.kinematics(x)
+        self._batches = layout.kinematics(x)  # per tree: its slices, worlds before switches, midpoints
+        self.kins: list[Kinematics] = [kin.rows(0, len(idx)) for kin, idx in zip(self._batches, layout.index)]
         self.home = layout.home  # the prefix configuration
         self._cache: dict = {}
 
@@ -68,16 +69,23 @@ class PathKinematics:
     def before_switch(self, s: int) -> tuple[Kinematics, np.ndarray]:
         """Kinematics of the world just before a switch at slice s (slice s − 1's tree with slice s's
         robot configuration) and its x-columns; for s = 0 the start configuration (no columns)."""
-        key = ("before", s)
-        hit = self._cache.get(key)
-        if hit is None:
-            if s == 0:
-                hit = (self.home, np.zeros(0, dtype=int))
-            else:
-                model, cols = self.layout.before_switch(s)
-                hit = (forward(model, self.x[cols]), cols)
-            self._cache[key] = hit
-        return hit
+        if s == 0:
+            return self.home, np.zeros(0, dtype=int)
+        j = int(self.layout.tree_of[s - 1])
+        batch = self.layout.batches[j]
+        row = batch.before_row.get(s)
+        if row is None:  # no switch at s: the same world as slice s − 1's tree at slice s's robot joints
+            model, cols = self.layout.before_switch(s)
+            return forward(model, self.x[cols]), cols
+        first = len(batch.slices) + row
+        return self._batches[j].rows(first, first + 1), batch.before[row]
+
+    def midpoints(self, j: int) -> Kinematics:
+        """Tree j's kinematics at the midpoints between its consecutive slices (`Layout.midpoint_columns`),
+        the one after slice s at row `layout.batches[j].mid_row[s]`."""
+        batch = self.layout.batches[j]
+        first = len(batch.slices) + len(batch.before)
+        return self._batches[j].rows(first, first + len(batch.mid_row))
 
     def tree_slices(self, slices: Sequence[int]) -> list[tuple[int, np.ndarray, np.ndarray]]:
         """Decision slices grouped by tree: (tree j, positions in `slices` (k,), rows in the tree (k,))."""

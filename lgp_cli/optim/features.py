@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..kin.distance import box_gaps
 from .evaluation import PathKinematics
 
 # (first row, x-columns (c,), Jacobian (r, c)), or for rows with columns of their own
@@ -97,33 +98,43 @@ class ControlCost(Term):
     times: np.ndarray = field(default_factory=lambda: np.zeros(0))
     order: int = 1
     q_start: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    _stencil: tuple | None = None
+
+    def _weights(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Per slice s, the row weight (T,) and finite-difference coefficients (T, order + 1) of q at
+        s − order .. s; the Jacobian's columns and values (T·n, order + 1), a column of slice 0 with
+        coefficient 0 where s − order + k is the start configuration."""
+        if self._stencil is None:
+            n, T, order = self.n_robot, len(self.times), self.order
+            t = np.concatenate((np.zeros(order), self.times))
+            dt = np.diff(t)  # (order + T - 1,); prefix gaps are 0 -> treat as the first dt
+            dt[dt <= 0] = dt[dt > 0][0] if np.any(dt > 0) else 1.0
+            if order == 1:
+                h = dt[:T]
+                coef = np.column_stack((-1.0 / h, 1.0 / h))
+            else:
+                h1, h2 = dt[:T], dt[1:T + 1]
+                h = 0.5 * (h1 + h2)
+                coef = np.column_stack((1.0 / (h1 * h), -(1.0 / h2 + 1.0 / h1) / h, 1.0 / (h2 * h)))
+            w = self.scale * np.sqrt(h)
+            weighted = w[:, None] * coef  # (T, order + 1)
+            slices = np.arange(T)[:, None] - order + np.arange(order + 1)[None]  # (T, order + 1)
+            joint = np.arange(n)
+            at = slices[:, None, :]  # (T, 1, order + 1)
+            cols = np.where(at >= 0, at * n + joint[None, :, None], joint[None, :, None])
+            values = np.where(at >= 0, weighted[:, None, :], 0.0).repeat(n, axis=1)
+            self._stencil = (w, coef, cols.reshape(T * n, order + 1), values.reshape(T * n, order + 1))
+        return self._stencil
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
-        n, T = self.n_robot, len(self.times)
+        w, coef, cols, jac = self._weights()
         q = pk.layout.robot_joints(pk.x)
-        prefix = np.repeat(self.q_start[None], self.order, axis=0)
-        Q = np.concatenate((prefix, q))  # (order + T, n)
-        t = np.concatenate((np.zeros(self.order), self.times))
-        dt = np.diff(t)  # (order + T - 1,); prefix gaps are 0 -> treat as the first dt
-        dt[dt <= 0] = dt[dt > 0][0] if np.any(dt > 0) else 1.0
-        values, blocks = [], []
-        for s in range(T):
-            i = s + self.order  # index in Q
-            if self.order == 1:
-                h = dt[i - 1]
-                coef = {s: 1.0 / h, s - 1: -1.0 / h}
-            else:
-                h1, h2 = dt[i - 2], dt[i - 1]
-                hm = 0.5 * (h1 + h2)
-                coef = {s: 1.0 / (h2 * hm), s - 1: -(1.0 / h2 + 1.0 / h1) / hm, s - 2: 1.0 / (h1 * hm)}
-                h = hm
-            w = self.scale * np.sqrt(h)
-            val = sum(c * (Q[k + self.order]) for k, c in coef.items())
-            values.append(w * val)
-            for k, c in coef.items():
-                if k >= 0:
-                    blocks.append((s * n, np.arange(k * n, (k + 1) * n), np.eye(n) * (w * c)))
-        return np.concatenate(values) if values else np.zeros(0), blocks
+        Q = np.concatenate((np.repeat(self.q_start[None], self.order, axis=0), q))  # (order + T, n)
+        T = len(q)
+        value = coef[:, self.order, None] * Q[self.order:]  # newest slice first, then back in time
+        for k in range(self.order - 1, -1, -1):
+            value = value + coef[:, k, None] * Q[k: k + T]
+        return (w[:, None] * value).ravel(), [(np.arange(len(cols)), cols, jac)]
 
 
 @dataclass(repr=False)
@@ -135,9 +146,8 @@ class Homing(Term):
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         q = pk.layout.robot_joints(pk.x)
-        n = self.n_robot
-        blocks = [(s * n, np.arange(s * n, (s + 1) * n), np.eye(n) * self.scale) for s in range(q.shape[0])]
-        return (self.scale * (q - self.home)).ravel(), blocks
+        rows = np.arange(q.size)
+        return (self.scale * (q - self.home)).ravel(), [(rows, rows[:, None], np.full((q.size, 1), self.scale))]
 
 
 @dataclass(repr=False)
@@ -531,6 +541,13 @@ def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.nda
     dist = length - sa[:, 3] - sb[:, 3]
     normal = diff / np.maximum(length, 1e-12)[:, None]
     near = np.nonzero(dist <= term.broad)[0]
+    if len(near) and len(term.boxes):  # bounding boxes next: far tighter than spheres above a wide table
+        boxes = term.boxes[p[near]]
+        gap = box_gaps(Ra[near], Pa[near], boxes[:, 0], Rb[near], Pb[near], boxes[:, 1])
+        clear = gap > term.broad
+        dist[near[clear]] = term.broad  # at least this far apart: an inactive row, without a gradient
+        normal[near[clear]] = 0.0
+        near = near[~clear]
     if len(near):
         Rn = Ra[near]
         R_rel = np.einsum("kji,kjl->kil", Rn, Rb[near])  # b's pose in a's coordinates
@@ -555,13 +572,17 @@ class Collisions(Term):
     (kind "sos") max(0, margin − d). Broad phase: a row whose bounding spheres (centre in the frame's
     coordinates, radius) are more than `broad` [m] apart takes the sphere gap |c_b − c_a| − r_a − r_b as
     its distance, a lower bound of the true one (so conservative), with that gap's exact Jacobian, and
-    skips coal; `broad` must exceed the margin so that such rows are inactive. Other rows: one coal query
+    skips coal; else a row whose bounding boxes (`boxes`, `kin.distance.box_gaps`) are more than `broad`
+    apart takes `broad` as its distance, also a lower bound, without a gradient. `broad` must be at
+    least the margin, so that such rows are inactive (a penalty's rows are then exactly zero, as with
+    coal's distance). Other rows: one coal query
     each, Jacobian n·(J_b(p_b) − J_a(p_a)) through the witness points."""
 
     pairs: list = field(default_factory=list)  # [(frame a, frame b)]
     pair_slices: list = field(default_factory=list)  # per pair, its slices
     queries: list = field(default_factory=list)  # per pair, a kin.distance.DistanceQuery
     spheres: np.ndarray = field(default_factory=lambda: np.zeros((0, 2, 4)))  # (P, 2, 4): (centre, radius) of a, b
+    boxes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2, 6)))  # (P, 2, 6): `bounding_box` of a, b
     margin: float = 0.002  # [m]
     broad: float = 0.05  # [m]
     _plans: dict = field(default_factory=dict)
@@ -623,6 +644,7 @@ class MidpointCollisions(Term):
     intervals: list = field(default_factory=list)  # per pair, its first slices s (−1 .. T − 2)
     queries: list = field(default_factory=list)  # per pair, a kin.distance.DistanceQuery
     spheres: np.ndarray = field(default_factory=lambda: np.zeros((0, 2, 4)))  # as in Collisions
+    boxes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2, 6)))  # as in Collisions
     margin: float = 0.002  # [m]
     broad: float = 0.05  # [m]
     _plans: dict = field(default_factory=dict)
@@ -632,8 +654,9 @@ class MidpointCollisions(Term):
         return [(pair, int(e - len(s)), int(e)) for pair, s, e in zip(self.pairs, self.intervals, ends)]
 
     def _plan(self, pk: PathKinematics) -> list:
-        """Per tree j of slice s: (j, rows, pairs, midpoints (k,), frames, ia, ib, start columns (M, n_j),
-        end columns (M, n_j), start weights (M,)) with midpoint m between start and end columns."""
+        """Per tree j of slice s: (j, rows, pairs, midpoints (k,), their rows in `pk.midpoints(j)` (k,),
+        frames, ia, ib, start columns (M, n_j), end columns (M, n_j), start weights (M,)) with midpoint m
+        between start and end columns."""
         key = id(pk.layout)
         plan = self._plans.get(key)
         if plan is None:
@@ -658,20 +681,16 @@ class MidpointCollisions(Term):
                 ia = np.array([at[self.pairs[q][0]] for q in p])
                 ib = np.array([at[self.pairs[q][1]] for q in p])
                 m = np.array([at_mid[s] for s in first[rows]])
-                plan.append((int(j), rows, p, m, used, ia, ib, np.array(ca), np.array(cb), np.array(wa)))
+                at_row = np.array([layout.batches[j].mid_row[s] for s in first[rows]])  # in `pk.midpoints(j)`
+                plan.append((int(j), rows, p, m, at_row, used, ia, ib, np.array(ca), np.array(cb), np.array(wa)))
             self._plans = {key: plan}
         return plan
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
-        from ..kin.fk import forward
-
         gap = np.empty(self.rows)
         blocks: list[Block] = []
-        for j, rows, p, m, frames, ia, ib, ca, cb, wa in self._plan(pk):
-            model = pk.layout.trees[j].model
-            start = np.where(wa[:, None] > 0, pk.x[ca], model.q0[None])  # s = −1: the start configuration
-            kin = forward(model, 0.5 * (start + pk.x[cb]))
-            g, J = _pair_gaps(self, kin, m, p, frames, ia, ib)
+        for j, rows, p, m, at_row, frames, ia, ib, ca, cb, wa in self._plan(pk):
+            g, J = _pair_gaps(self, pk.midpoints(j), at_row, p, frames, ia, ib)
             gap[rows] = g
             half = 0.5 * self.scale * J
             blocks.append((rows, np.hstack((ca[m], cb[m])), np.hstack((wa[m, None] * half, half))))

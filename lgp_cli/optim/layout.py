@@ -22,6 +22,20 @@ from .timing import TimeGrid
 QUAT_BOUND = 1.5  # free-joint quaternion components stay in [-1.5, 1.5]; their norm is kept near 1
 
 
+@dataclass(frozen=True)
+class _Batch:
+    """The configurations of one tree's forward call, in this order: its slices, the worlds just before
+    the switches that leave it, the midpoints between consecutive slices; and the x-indices of each."""
+
+    slices: np.ndarray  # (S_j, n_j) = Layout.index[j]
+    before_row: dict  # switch slice s -> which of the worlds before switches is the one before s
+    before: np.ndarray  # (B, n_j) x-indices of those worlds
+    mid_row: dict  # s -> which midpoint lies between slices s and s + 1 (s = −1: the start and slice 0)
+    mid_start: np.ndarray  # (M, n_j) x-indices of the first configuration (unused where from_start)
+    mid_end: np.ndarray  # (M, n_j) x-indices of the second
+    from_start: np.ndarray  # (M,) the first configuration is the tree's q0 (s = −1)
+
+
 @dataclass
 class Layout:
     grid: TimeGrid
@@ -74,9 +88,38 @@ class Layout:
         block = next((b for b in model.blocks if b.frame == frame), None)
         return None if block is None else self.index[j][s - self.trees[j].first, block.slice]
 
+    @cached_property
+    def batches(self) -> list[_Batch]:
+        """Per tree, every configuration of its model that an evaluation needs, for one forward call."""
+        T = self.grid.T
+        before = {s: self.before_switch(s)[1] for s in range(1, T) if self.tree_of[s - 1] != self.tree_of[s]}
+        out = []
+        for j, idx in enumerate(self.index):
+            ends = {s: before[s] for s in before if self.tree_of[s - 1] == j}
+            mids = [s for s in range(-1, T - 1) if self.tree_of[max(s, 0)] == j]
+            starts, stops = [], []
+            for s in mids:
+                _, start, end = self.midpoint_columns(s)
+                starts.append(end if start is None else start)
+                stops.append(end)
+            out.append(_Batch(idx, {s: b for b, s in enumerate(ends)},
+                              np.array(list(ends.values()), dtype=int).reshape(len(ends), idx.shape[1]),
+                              {s: m for m, s in enumerate(mids)},
+                              np.array(starts, dtype=int).reshape(len(mids), idx.shape[1]),
+                              np.array(stops, dtype=int).reshape(len(mids), idx.shape[1]),
+                              np.array([s < 0 for s in mids], dtype=bool)))
+        return out
+
     def kinematics(self, x: np.ndarray) -> list[Kinematics]:
-        """Forward kinematics of every tree, batched over its slices."""
-        return [forward(tree.model, x[idx]) for tree, idx in zip(self.trees, self.index)]
+        """Forward kinematics of every tree in one call each, at its slices (rows 0 .. S_j − 1), then the
+        world just before the switch that ends it (`before_switch`) and the midpoints between
+        consecutive slices (`midpoint_columns`): `_Batch` says which row is which."""
+        out = []
+        for tree, batch in zip(self.trees, self.batches):
+            q0 = tree.model.q0
+            mids = 0.5 * (np.where(batch.from_start[:, None], q0[None], x[batch.mid_start]) + x[batch.mid_end])
+            out.append(forward(tree.model, np.concatenate((x[batch.slices], x[batch.before], mids))))
+        return out
 
     def robot_joints(self, x: np.ndarray) -> np.ndarray:
         """(T, n_robot) robot joint values per slice."""

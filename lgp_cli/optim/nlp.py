@@ -257,8 +257,12 @@ class SolverOptions:
 
 # Keyframe problems are small and often infeasible (the search's bounds): there the augmented
 # Lagrangian damps zigzags, starts each round lightly damped and gives up sooner: a failing bound
-# takes a quarter of the steps (README). The path level, tuned on its own, keeps the defaults.
+# takes a quarter of the steps (README). The path level ends an inner loop at steps below 3 mm
+# (or mrad): its rounds otherwise crawl on in millimetre steps against the curvature of its contact
+# constraints, which Gauss–Newton leaves out, before λ moves; as many of `benchmarks/skeletons.py`
+# stay feasible as at 1 mm, and the golden paths take half the steps (README).
 KEYFRAME_AULA = {"reversal_damping": 10.0, "damping_cap": 1.0, "stall_rounds": 3}
+PATH_AULA = {"step_tolerance": 3e-3}
 
 
 def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
@@ -271,8 +275,8 @@ def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
     keyframe = level != "path"
     aim = options.bound_tolerance if options.bound_tolerance and keyframe else options.tolerance
     accept = max(aim, options.bound_accept or 0.0) if keyframe else aim
-    keyframes = KEYFRAME_AULA if keyframe else {}
-    first = solve_aula(nlp, x0, AulaOptions(tolerance=aim * 0.1, max_seconds=options.max_seconds, **keyframes), warm)
+    tuned = KEYFRAME_AULA if keyframe else PATH_AULA
+    first = solve_aula(nlp, x0, AulaOptions(tolerance=aim * 0.1, max_seconds=options.max_seconds, **tuned), warm)
     max_eq, max_ineq, worst = nlp.violations(first.x)
     feasible = max_eq <= accept and max_ineq <= accept
     timed_out = first.timed_out and not feasible

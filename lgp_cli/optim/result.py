@@ -98,6 +98,8 @@ class Plan:
     timings: dict = field(default_factory=dict)  # [s]: "load", "pose", "sequence", "path", "total"
     search: dict | None = None  # search statistics when the plan came from `lgp solve` without a skeleton
     solutions: dict = field(default_factory=dict, repr=False)  # level -> decision vector x (not written out)
+    multipliers: dict = field(default_factory=dict, repr=False)  # keyframe level -> its augmented-Lagrangian
+    # state (optim.nlp.Multipliers), which the next level continues (not written out)
 
     @property
     def feasible(self) -> bool:

@@ -31,7 +31,7 @@ from .evaluation import PathKinematics
 from .features import SHARP_ROUNDING, Impulse
 from .layout import Layout
 from .modes import DYNAMIC_KINDS, ModePlan
-from .nlp import SolverOptions, solve_nlp
+from .nlp import Multipliers, SolverOptions, solve_nlp
 from .result import LEVELS, Event, LevelResult, Plan, Trajectory, Violation
 from .skeleton import SkeletonEntry, build_skeleton
 from .timing import TimeGrid
@@ -155,7 +155,46 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
     decisions of this skeleton, so that one more decision continues where they ended.
     With `build_up`, a first level that fails from the start configuration is solved again action by
     action, each prefix continuing from the one before: all keyframes at once can end in a local
-    minimum (a hit's keyframes pull the tool before it is grasped) that one more action at a time avoids."""
+    minimum (a hit's keyframes pull the tool before it is grasped) that one more action at a time avoids.
+    The sequence level continues the pose level's multipliers and penalty; when the path then fails,
+    the sequence level is solved afresh, without them, and the path once more from there, in the time
+    the path level has left: which of the two sequence solutions a path grows from is a matter of
+    luck for a local solver (measured on `benchmarks/skeletons.py`, README)."""
+    plan = _built_up(world, scene_path, domain_path, actions, geometry, levels, settings, options, earlier, prefix,
+                     build_up)
+    path = plan.levels[-1] if plan.levels else None
+    if path is None or path.level != "path" or path.feasible or path.timed_out or "pose" not in plan.multipliers:
+        return plan
+    # the sequence level continued the pose level's multipliers: solve it afresh too, and the path from there
+    options = options or SolverOptions()
+    left = options.max_seconds - path.seconds
+    if left < MIN_SECONDS:
+        return plan
+    pose = replace(plan, levels=plan.levels[:1], solutions={"pose": plan.solutions["pose"]}, multipliers={},
+                   timings={"pose": plan.timings.get("pose", 0.0)})
+    again = _optimize(world, scene_path, domain_path, actions, geometry, levels, settings,
+                      replace(options, max_seconds=left), pose, None)
+    spent = sum(again.timings.get(level, 0.0) for level in ("sequence", "path"))
+    if again.feasible:
+        again.levels[-1] = replace(again.levels[-1], seconds=path.seconds + spent, iterations=path.iterations
+                                   + again.levels[-1].iterations, status=again.levels[-1].status
+                                   + ", from the sequence level solved afresh")
+        again.timings["path"] = path.seconds + spent
+        again.timings["total"] = plan.timings.get("total", 0.0) + spent
+        return again
+    plan.levels[-1] = replace(path, seconds=path.seconds + spent, timed_out=again.levels[-1].timed_out,
+                              status=path.status + "; the same from the sequence level solved afresh")
+    plan.timings["path"] = path.seconds + spent
+    plan.timings["total"] = plan.timings.get("total", 0.0) + spent
+    return plan
+
+
+MIN_SECONDS = 0.5  # a path level's time left below which a further attempt is not begun
+
+
+def _built_up(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
+              geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str], settings: Settings | None,
+              options: SolverOptions | None, earlier: Plan | None, prefix: Plan | None, build_up: bool) -> Plan:
     plan = _optimize(world, scene_path, domain_path, actions, geometry, levels, settings, options, earlier, prefix)
     if not (build_up and prefix is None and len(actions) > 1 and plan.levels and not plan.levels[0].feasible):
         return plan
@@ -203,20 +242,23 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
             prev = (_Variables(layout, modes, grid), x)
             plan.levels.append(done)
             plan.solutions[level] = x
+            if level in earlier.multipliers:
+                plan.multipliers[level] = earlier.multipliers[level]
             plan.timings[level] = earlier.timings.get(level, 0.0)
             continue
         budget = partial(_remaining, options, t0 + options.max_seconds)  # the level's stages share its time
-        home_first = level == "path" and prev is not None and not any(e.symbol == "impulse" for e in entries)
-        if home_first:
-            start_guess = partial(transfer, *prev, held_as_at_home=True)
-        problem, x, result = _solve_level(world, entries, names, level, settings, options, start_guess, budget)
+        # the sequence level has the pose level's constraint rows: it continues their multipliers and
+        # penalty, and so starts where the pose level's constraints hold instead of trading them for costs
+        warm = plan.multipliers.get("pose") if level == "sequence" else None
+        problem, x, result, multipliers = _solve_level(world, entries, names, level, settings, options, start_guess,
+                                                       budget, warm)
         if level == "path" and prev is not None and not result.feasible and not result.timed_out:
-            # the other start guess (`transfer`): tools held as the grasp holds them at home, or as before
+            # the other start guess (`transfer`): tools held as the grasp holds them at home
             again = _solve_level(world, entries, names, level, settings, options,
-                                 partial(transfer, *prev, held_as_at_home=not home_first), budget)
+                                 partial(transfer, *prev, held_as_at_home=True), budget)
             iterations = result.iterations + again[2].iterations
             if again[2].feasible:
-                problem, x, result = again
+                problem, x, result, multipliers = again
                 result = replace(result, status=result.status + ", from the second start guess")
             elif again[2].timed_out:  # the time ran out before the second guess was tried: undecided
                 result = replace(result, timed_out=True, status=result.status + "; no time left for the second "
@@ -227,6 +269,8 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
             result = replace(result, seconds=plan.timings[level])
         plan.levels.append(result)
         plan.solutions[level] = x
+        if level != "path":
+            plan.multipliers[level] = multipliers
         plan.trajectory = _with_events(trajectory_of(world, problem, x), entries, problem)
         prev = (problem, x)
         if not result.feasible:
@@ -239,20 +283,22 @@ HARD_STAGE_MU = 1e4  # the penalty the hard collision stage continues from, at m
 
 
 def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], level: str, settings: Settings,
-                 options: SolverOptions, start_guess, budget) -> tuple[Problem, np.ndarray, LevelResult]:
-    """One level from a start guess: at the path level first with collisions as a penalty, to a
-    loose tolerance (a start guess that cuts through things is a poor place to meet hard
-    inequalities), then, if that relaxation succeeds, hard from there, continuing the multipliers;
-    then the collision re-check."""
-    warm, spent = None, (0.0, 0)
+                 options: SolverOptions, start_guess, budget, warm: Multipliers | None = None
+                 ) -> tuple[Problem, np.ndarray, LevelResult, Multipliers]:
+    """One level from a start guess (and `warm`, an earlier level's multipliers of the same rows): at
+    the path level first with collisions as a penalty, to a loose tolerance (a start guess that cuts
+    through things is a poor place to meet hard inequalities), then, if that relaxation succeeds, hard
+    from there, continuing the multipliers; then the collision re-check."""
+    spent = (0.0, 0)
     if level == "path" and hard_collisions(settings, level):
-        soft = build_problem(world, entries, names, level, replace(settings, collisions="penalty"),
-                             x_init=start_guess)
+        penalty = replace(settings, collisions="penalty")
+        soft = build_problem(world, entries, names, level, penalty, x_init=start_guess)
         loose = replace(budget(), tolerance=10 * options.tolerance)
         x, result, warm = solve_nlp(soft.nlp, level, soft.layout.x0, loose)
         if not result.feasible:  # a relaxation of the hard stage: where it fails, so would the hard one
             return soft, x, replace(result, tolerance=options.tolerance,
-                                    status=result.status + " (collisions as a penalty, at ten times the tolerance)")
+                                    status=result.status + " (collisions as a penalty, at ten times the tolerance)"), \
+                warm
         # the hard rows start unpenalized: a large μ on them makes the first steps stall
         start_guess, spent = x, (result.seconds, result.iterations)
         warm = replace(warm, mu=min(warm.mu, HARD_STAGE_MU))
@@ -282,7 +328,7 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         off = hits_off_normal(world, problem, x, options.tolerance)
         result = _infeasible_by(result, [Violation("hit off the contact normal", frames, s, max(amounts))
                                          for frames, s, *amounts in off])
-    return problem, x, result
+    return problem, x, result, multipliers
 
 
 def _infeasible_by(result: LevelResult, found: list[Violation]) -> LevelResult:
