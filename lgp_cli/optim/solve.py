@@ -279,32 +279,15 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
     return plan
 
 
-HARD_STAGE_MU = 1e4  # the penalty the hard collision stage continues from, at most
-
-
 def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], level: str, settings: Settings,
                  options: SolverOptions, start_guess, budget, warm: Multipliers | None = None
                  ) -> tuple[Problem, np.ndarray, LevelResult, Multipliers]:
-    """One level from a start guess (and `warm`, an earlier level's multipliers of the same rows): at
-    the path level first with collisions as a penalty, to a loose tolerance (a start guess that cuts
-    through things is a poor place to meet hard inequalities), then, if that relaxation succeeds, hard
-    from there, continuing the multipliers; then the collision re-check."""
-    spent = (0.0, 0)
-    if level == "path" and hard_collisions(settings, level):
-        penalty = replace(settings, collisions="penalty")
-        soft = build_problem(world, entries, names, level, penalty, x_init=start_guess)
-        loose = replace(budget(), tolerance=10 * options.tolerance)
-        x, result, warm = solve_nlp(soft.nlp, level, soft.layout.x0, loose)
-        if not result.feasible:  # a relaxation of the hard stage: where it fails, so would the hard one
-            return soft, x, replace(result, tolerance=options.tolerance,
-                                    status=result.status + " (collisions as a penalty, at ten times the tolerance)"), \
-                warm
-        # the hard rows start unpenalized: a large μ on them makes the first steps stall
-        start_guess, spent = x, (result.seconds, result.iterations)
-        warm = replace(warm, mu=min(warm.mu, HARD_STAGE_MU))
+    """One level from a start guess (and `warm`, an earlier level's multipliers of the same rows),
+    collisions hard from the start at the path level (a penalty stage before them let the rising
+    weight of the equality rows push a long tool deep into the table, a poor place to meet hard
+    inequalities: README), then the collision re-check."""
     problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
     x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0, budget, warm)
-    result = replace(result, seconds=result.seconds + spent[0], iterations=result.iterations + spent[1])
     keep: frozenset = frozenset()
     for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
         missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
@@ -320,7 +303,8 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         # honest: a collision the NLP never saw makes the level infeasible
         result = _infeasible_by(result, [Violation("collision (unwatched)", pair, s, HARD_MARGIN)
                                          for pair, s in missed.items()])
-    if result.feasible and hard_collisions(settings, level):  # a thrown tool through something, between slices
+    if hard_collisions(settings, level):  # a thrown tool through something, between slices (reported
+        # whether or not the rows hold: a user reads all that is wrong with a failed path)
         chords = chords_in_collision(world, problem, x, options.tolerance)
         result = _infeasible_by(result, [Violation("collision across a switch (between slices)", pair, s, depth)
                                          for pair, (s, depth) in chords.items()])
