@@ -9,7 +9,7 @@ from test_verify_support import SCENE, at_home, carry, hit, throw
 
 from lgp_cli.verify import Report, load_world, verify_file
 from lgp_cli.verify.motion import Points
-from lgp_cli.verify.rotations import exp, log, relative_angle, slerp
+from lgp_cli.verify.rotations import exp, log, quat_to_matrix, relative_angle, slerp
 
 
 @pytest.fixture(scope="module")
@@ -246,3 +246,49 @@ def test_a_held_object_swings_with_the_hand_between_slices(world, tmp_path):
     np.testing.assert_allclose(mid.pos[:, b], expected, atol=1e-12)
     chord = 0.5 * (at_slices.pos[:-1, b] + at_slices.pos[1:, b])
     assert np.abs(mid.pos[:, b] - chord).max() > 1e-5  # the arm turns: riding differs from the chord
+
+
+def test_a_frame_rides_in_each_of_its_modes_also_on_a_parent_placed_later(world, tmp_path):
+    """A pushed ball rests on the table, then rides on the held tool: its second mode's parent is placed
+    only after the first round of riding frames, and the ball still rides on it there (it had kept
+    to the chord, which cuts through what the arc passes by)."""
+    from lgp_cli.verify.motion import Motion
+    from lgp_cli.verify.plan_file import read_plan
+
+    spec = carry(world)
+    T, k = len(spec.times), 6
+    held, puck = spec.objects["held"], spec.objects["puckA"]
+    offset = np.array([0.0, 0.0, -0.1])  # puckA below `held`, turning with it from slice k on
+    R = quat_to_matrix(held[:, 3:])
+    puck[k:, :3] = held[k:, :3] + np.einsum("sij,j->si", R[k:], offset)
+    puck[k:, 3:] = held[k:, 3:]
+    spec.mode("puckA", "stable", "held", k, T - 1)
+    spec.modes = [m for m in spec.modes if m["frame"] != "puckA" or m["kind"] == "stable"]
+    spec.mode("puckA", "initial", "table1", 0, k - 1)
+    plan = read_plan(spec.write(tmp_path / "plan.json"))
+    mid = Motion(world.model, world.home, plan).at(Points(np.arange(k, T - 1), np.full(T - 1 - k, 0.5)))
+    h, p = mid.index("held"), mid.index("puckA")
+    expected = mid.pos[:, h] + np.einsum("pij,j->pi", mid.rot[:, h], offset)
+    np.testing.assert_allclose(mid.pos[:, p], expected, atol=1e-9)
+    chord = 0.5 * (puck[k:-1, :3] + puck[k + 1:, :3])
+    assert np.abs(mid.pos[:, p] - chord).max() > 1e-5
+
+
+def test_a_span_contact_of_the_skeleton_is_intended_over_its_keyframes(world, tmp_path):
+    """`onSurface table1 ball` from phase 1 to 2 (a push) covers the slices from action 1's keyframe
+    to action 2's, and the collision check leaves the pair out there and between the neighbouring
+    slices, as the optimizer does; elsewhere it is checked."""
+    from lgp_cli.verify.checks.collisions import contact_pairs, intended
+    from lgp_cli.verify.context import build_context
+    from lgp_cli.verify.plan_file import Span, read_plan
+
+    spec = at_home(world, 8).action("grasp baxterL held", 2).action("push held ball table1", 5)
+    spec.entries.append({"symbol": "onSurface", "frames": ["table1", "ball"], "start": 1.0, "end": 2.0})
+    spec.entries.append({"symbol": "touch", "frames": ["held", "ball"], "start": 2.0, "end": 2.0})
+    plan = read_plan(spec.write(tmp_path / "plan.json"))
+    assert plan.spans == (Span("onSurface", ("table1", "ball"), 2, 5),)
+    ctx = build_context(plan, world, 1e-3, 1)
+    pairs = contact_pairs(ctx)
+    k = next(i for i, (a, b) in enumerate(pairs) if {a.frame, b.frame} == {"table1", "ball"})
+    label = Points.with_substeps(8, 1).label
+    assert intended(ctx, pairs, label)[:, k].tolist() == [1 < t < 6 for t in label]

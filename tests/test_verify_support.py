@@ -33,6 +33,7 @@ class PlanSpec:
     events: list[dict] = field(default_factory=list)
     settings: dict = field(default_factory=dict)
     actions: list[dict] = field(default_factory=list)  # skeleton actions, e.g. an attach at its keyframe
+    entries: list[dict] = field(default_factory=list)  # skeleton entries (symbol, frames, start, end phases)
 
     def mode(self, frame: str, kind: str, parent: str | None, start: int, end: int) -> PlanSpec:
         self.modes.append({"frame": frame, "kind": kind, "parent": parent, "start": start, "end": end})
@@ -55,7 +56,7 @@ class PlanSpec:
             "format": "lgp-plan", "version": 1, "lgp_version": "test",
             "inputs": {"scene": {"path": str(scene), "sha256": sha},
                        "domain": {"path": "domains/tool_use.g", "sha256": "0" * 64}},
-            "skeleton": {"actions": self.actions, "entries": []}, "levels": [], "feasible": True, "cost": 0.0,
+            "skeleton": {"actions": self.actions, "entries": self.entries}, "levels": [], "feasible": True, "cost": 0.0,
             "trajectory": {"level": "path", "times": self.times.tolist(), "joint_names": self.joint_names,
                            "joints": self.joints.tolist(),
                            "objects": {k: v.tolist() for k, v in self.objects.items()},

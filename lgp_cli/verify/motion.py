@@ -200,18 +200,19 @@ class Motion:
         source = {i: s for i, (s, _, _) in self.derived.items()}
         mates = self._rigid_mates
         body = {g: f for f, gs in mates.items() for g in gs}  # a mate moves once its body's moded frame has
-        pending = {index[m.frame] for m in rides}
+        pending = list(rides)  # a frame may ride in several modes (a pushed ball on the tool, then in a hand)
 
         def placed_after(parent: int) -> int:
             parent = source.get(parent, parent)
             return body.get(parent, parent)
 
         for _ in range(len(rides)):
-            ready = [m for m in rides if index[m.frame] in pending and placed_after(index[m.parent]) not in pending]
+            unplaced = {index[m.frame] for m in pending}  # frames with a mode still to place
+            ready = [m for m in pending if placed_after(index[m.parent]) not in unplaced]
             if not ready:
                 break
+            pending = [m for m in pending if m not in ready]
             for m in ready:
-                pending.discard(index[m.frame])
                 k = between[(lo[between] >= m.start) & (hi[between] <= m.end)]
                 if not len(k):
                     continue

@@ -1,7 +1,8 @@
 """Read a plan.json back for verification: schema check, scene path resolution, arrays with shapes.
 
 Only the trajectory matters here (times, joints, object poses, modes, events), the skeleton's actions
-with their keyframe slices (what the plan claims to do, e.g. attach and break) and `settings` for the
+with their keyframe slices (what the plan claims to do, e.g. attach and break), its contacts over
+spans (a pushed ball on its table: intended, not a collision) and `settings` for the
 physics constants; the optimizer's own results (levels, violations) are deliberately ignored, so a
 plan is judged by what it does, not by what it claims. The JSON Schema is the shipped
 `lgp_cli/output/plan.schema.json`; every problem becomes a `VerifyError` naming the place in the file.
@@ -51,6 +52,23 @@ class KeyEvent:
 
 
 @dataclass(frozen=True)
+class Span:
+    """A contact the skeleton intends over slices first..last, e.g. `onSurface table1 redBall` while
+    the ball is pushed over the table (`skeleton.entries`, phases mapped to the actions' keyframes)."""
+
+    symbol: str
+    frames: tuple[str, str]
+    first: int
+    last: int
+
+    def __repr__(self) -> str:
+        return f"Span({self.symbol} {' '.join(self.frames)}, slices {self.first}..{self.last})"
+
+
+SPAN_SYMBOLS = ("onSurface", "touchWhile", "inside")  # the skeleton's contacts that last over a span
+
+
+@dataclass(frozen=True)
 class Step:
     """One action of the skeleton, e.g. `attach stickEnd tipBase baxterL` (index 2) at keyframe slice 9;
     slice None when the plan places it on no slice."""
@@ -87,6 +105,7 @@ class PlanData:
     physics: Physics
     warnings: tuple[str, ...]
     actions: tuple[Step, ...] = ()  # the skeleton's actions in plan order
+    spans: tuple[Span, ...] = ()  # the skeleton's contacts over spans of slices
 
     @property
     def slices(self) -> int:
@@ -198,6 +217,28 @@ def _steps(items: list[dict], T: int, path: Path) -> tuple[Step, ...]:
     return tuple(sorted(out, key=lambda step: step.index))
 
 
+def _spans(entries: list[dict], steps: tuple[Step, ...], T: int) -> tuple[Span, ...]:
+    """The span contacts of `skeleton.entries`: phase k is action k's keyframe slice (phase 0 the
+    first slice, an open end the last; between keyframes linearly), as the optimizer places them."""
+    keys = {0: 0.0} | {step.index: float(step.slice) for step in steps if step.slice is not None}
+
+    def at(phase: float) -> int | None:
+        if phase < 0:
+            return T - 1
+        lo, hi = math.floor(phase), math.ceil(phase)
+        if lo not in keys or hi not in keys:
+            return None
+        return int(round(keys[lo] + (phase - lo) * (keys[hi] - keys[lo])))
+
+    out = []
+    for e in entries:
+        if e["symbol"] in SPAN_SYMBOLS and len(e["frames"]) == 2:
+            first, last = at(e["start"]), at(e["end"])
+            if first is not None and last is not None:
+                out.append(Span(e["symbol"], (e["frames"][0], e["frames"][1]), first, max(first, last)))
+    return tuple(out)
+
+
 def read_plan(path: str | Path) -> PlanData:
     """Load and check a plan file; raises VerifyError (NoTrajectory if the plan has none)."""
     path = Path(path)
@@ -235,6 +276,7 @@ def read_plan(path: str | Path) -> PlanData:
         arr[:, 3:] /= norm[:, None]
         objects[name] = arr
     warnings = _hash_warnings(scene, scene_path, path)
+    steps = _steps(doc["skeleton"]["actions"], T, path)
     return PlanData(path, scene_path, times, names, joints, objects, _modes(traj["modes"], T, path),
                     _events(traj["events"], T, path), _physics(doc["settings"], path), tuple(warnings),
-                    _steps(doc["skeleton"]["actions"], T, path))
+                    steps, _spans(doc["skeleton"]["entries"], steps, T))

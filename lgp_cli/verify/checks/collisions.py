@@ -5,8 +5,10 @@ Pairs: the world's robot self-pairs (its own exclusions: one link, adjacent link
 plus every pair with a non-robot shape, except shapes of one rigid body. Left out where they are
 intended: a frame's group and its parent's group (see `geometry.group_of`) while a stable, stableOn or
 dynamicOn mode holds at either neighbouring slice; the two frames of a touch or impulse event from the
-slice before to the slice after it (exclusive); and a pair while its relative pose is the scene's start
-pose within the tolerance (then its distance is the scene's own, e.g. a bucket on the table). Pairs
+slice before to the slice after it (exclusive), and those of the skeleton's span contacts (onSurface,
+touchWhile, inside: a pushed ball and its table) over their span, the same way; and a pair while its
+relative pose is the scene's start pose within the tolerance (then its distance is the scene's own,
+e.g. a bucket on the table). Pairs
 whose bounding spheres are apart are not queried. The amount is the penetration depth max(-d, 0) [m].
 """
 
@@ -50,6 +52,7 @@ def intended(ctx: Context, pairs: list[ShapePair], label: np.ndarray) -> np.ndar
     spans: list[tuple[str, str, int, int]] = [(m.frame, m.parent, m.start, m.end)
                                               for m in ctx.segments(*INTENDED_MODES) if m.parent is not None]
     spans += [(e.frames[0], e.frames[1], e.slice, e.slice) for e in ctx.plan.events if e.symbol in INTENDED_EVENTS]
+    spans += [(c.frames[0], c.frames[1], c.first, c.last) for c in ctx.plan.spans]
     out = np.zeros((len(label), len(pairs)), dtype=bool)
     for x, y, first, last in spans:
         cols = by_groups.get(frozenset((ctx.group(x), ctx.group(y))), [])
