@@ -203,8 +203,8 @@ def test_an_ordered_search_with_two_workers_applies_the_same_bounds_in_the_same_
 
 def test_search_bounds_hold_to_ten_times_the_tolerance_as_lgp_solve_configures_the_solver():
     """`lgp solve` floors the keyframe levels' tolerance at the default (for a tighter --tolerance);
-    the search's pose and sequence bounds still hold up to ten times the tolerance, and the path
-    level keeps the tolerance itself."""
+    the search's pose and sequence bounds are solved to it and hold up to ten times the tolerance,
+    and the path level keeps the tolerance itself."""
     from lgp_cli.optim.nlp import SolverOptions
 
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
@@ -215,5 +215,5 @@ def test_search_bounds_hold_to_ten_times_the_tolerance_as_lgp_solve_configures_t
                         SearchOptions(max_depth=3, solver=solver))
         pose = search._solver_for(search.root, ("pose",))
         path = search._solver_for(search.root, ("pose", "sequence", "path"))
-        assert pose.bound_tolerance == max(10 * tolerance, floor)
+        assert pose.bound_tolerance == floor and pose.bound_accept == 10 * tolerance
         assert path.tolerance == tolerance

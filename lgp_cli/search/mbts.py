@@ -39,8 +39,9 @@ class SearchOptions:
     settings: Settings = field(default_factory=Settings)
     solver: SolverOptions = field(default_factory=SolverOptions)
     workers: int = 1  # bound computations in parallel processes (1: in this process)
-    path_budget: float = 15.0  # [s] a path bound's first time limit; one that runs out is tried again
-    # later with three times as long, up to solver.max_seconds, after the candidates not yet tried
+    path_budget: float = 5.0  # [s] a path bound's first time limit; one that runs out is tried again
+    # later with three times as long, up to solver.max_seconds, after the candidates not yet tried: every
+    # candidate gets a short try before any gets a long one (a failing hit no longer holds up the push)
     ordered: bool = False  # apply path bounds in submission order too (workers then wait for them)
 
 
@@ -115,8 +116,9 @@ class Search:
 
     def _solver_for(self, node: Node, levels: tuple[str, ...]) -> SolverOptions:
         solver = self.options.solver
-        # solved to ten times the tolerance (BOUND_SLACK), whatever floor the caller set (`lgp solve`: the default)
-        solver = replace(solver, bound_tolerance=max(solver.bound_tolerance or 0.0, BOUND_SLACK * solver.tolerance))
+        # feasible up to ten times the tolerance (BOUND_SLACK), but solved as far as the caller asks: a path
+        # grows worse from a keyframe solution stopped at 1e-3 than from one at 1e-4 (07's push: README)
+        solver = replace(solver, bound_accept=max(solver.bound_accept or 0.0, BOUND_SLACK * solver.tolerance))
         if levels[-1] != "path":
             return solver
         budget = min(self.options.path_budget * 3 ** self._attempts.get(node.id, 0), solver.max_seconds)
