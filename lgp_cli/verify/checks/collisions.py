@@ -8,8 +8,8 @@ dynamicOn mode holds at either neighbouring slice; the two frames of a touch or 
 slice before to the slice after it (exclusive), and those of the skeleton's span contacts (onSurface,
 touchWhile, inside: a pushed ball and its table) over their span, the same way; and a pair while its
 relative pose is the scene's start pose within the tolerance (then its distance is the scene's own,
-e.g. a bucket on the table). Pairs
-whose bounding spheres are apart are not queried. The amount is the penetration depth max(-d, 0) [m].
+e.g. a bucket on the table). Pairs whose bounding spheres are apart are not queried. The amount is
+the penetration depth max(-d, 0) [m].
 """
 
 from __future__ import annotations
