@@ -262,9 +262,8 @@ def test_a_frame_rides_in_each_of_its_modes_also_on_a_parent_placed_later(world,
     R = quat_to_matrix(held[:, 3:])
     puck[k:, :3] = held[k:, :3] + np.einsum("sij,j->si", R[k:], offset)
     puck[k:, 3:] = held[k:, 3:]
-    spec.mode("puckA", "stable", "held", k, T - 1)
-    spec.modes = [m for m in spec.modes if m["frame"] != "puckA" or m["kind"] == "stable"]
-    spec.mode("puckA", "initial", "table1", 0, k - 1)
+    spec.modes = [m for m in spec.modes if m["frame"] != "puckA"]
+    spec.mode("puckA", "initial", "table1", 0, k - 1).mode("puckA", "stable", "held", k, T - 1)
     plan = read_plan(spec.write(tmp_path / "plan.json"))
     mid = Motion(world.model, world.home, plan).at(Points(np.arange(k, T - 1), np.full(T - 1 - k, 0.5)))
     h, p = mid.index("held"), mid.index("puckA")

@@ -242,9 +242,11 @@ class SolverOptions:
     dampings: tuple[float, ...] = (1.0,)  # Levenberg–Marquardt damping of the IPOPT polish's Hessian
     polish: bool = False  # refine a feasible augmented-Lagrangian solution with IPOPT (costs ~1 % less, takes longer)
     bound_tolerance: float | None = None  # if set, the pose and sequence levels solve to this tolerance and
-    # are feasible up to it (the search's bounds, which only prune and seed the path level); the path keeps `tolerance`
+    # are feasible up to it (`lgp solve` floors it at the default: those levels only prune and seed the
+    # path level); the path keeps `tolerance`
     bound_accept: float | None = None  # if larger, the pose and sequence levels are feasible up to this violation
-    # while they still solve to `bound_tolerance`: a keyframe solve that stalls just short still seeds the path
+    # while they still solve to `bound_tolerance` (or `tolerance`): a keyframe solve that stalls just short
+    # still seeds the path (`lgp solve` and the search: ten times the tolerance)
 
     @classmethod
     def as_lgp_solve(cls, tolerance: float = 1e-3, **kwargs) -> SolverOptions:
