@@ -40,6 +40,18 @@ def test_sphere_sphere_distance_points_and_normal():
         assert hit.distance == pytest.approx(hit.normal @ (hit.point_b - hit.point_a), abs=1e-12)
 
 
+def test_a_query_keeps_its_shapes_alive_and_its_results_apart():
+    """coal's functor holds the shapes by pointer and its result's normal is a view: a query built
+    from temporaries must not crash, and an earlier result must keep its own normal."""
+    query = DistanceQuery(geometry(ShapeType.box, 0.1, 0.1, 0.1), geometry(ShapeType.box, 0.1, 0.1, 0.1))
+    first = query.relative(I3, np.array([0.3, 0.0, 0.0]))
+    hit = query(I3, np.zeros(3), I3, np.array([0.3, 0.0, 0.0]))
+    second = query.relative(I3, np.array([0.0, 0.3, 0.0]))
+    assert np.allclose(first[2], [1.0, 0.0, 0.0]) and np.allclose(hit.normal, [1.0, 0.0, 0.0])
+    assert np.allclose(second[2], [0.0, 1.0, 0.0])
+    assert first[0] == pytest.approx(0.2, abs=1e-9) and second[0] == pytest.approx(0.2, abs=1e-9)
+
+
 def box_point_distance(half: np.ndarray, x: np.ndarray) -> float:
     """Signed distance of point x (box coordinates) to an axis-aligned box of half extents `half`."""
     outside = np.maximum(np.abs(x) - half, 0.0)

@@ -40,7 +40,7 @@ class DistanceQuery:
     def __init__(self, geometry_a, geometry_b, tolerance: float = 1e-10) -> None:
         import coal
 
-        self._coal = coal
+        self._geometries = (geometry_a, geometry_b)  # coal's functor holds them by pointer only
         self._compute = coal.ComputeDistance(geometry_a, geometry_b)
         self._request = coal.DistanceRequest()
         self._request.enable_signed_distance = True
@@ -48,23 +48,29 @@ class DistanceQuery:
         self._request.epa_tolerance = tolerance
         self._result = coal.DistanceResult()
         self._identity = coal.Transform3s()
+        self._pose, self._pose_b = coal.Transform3s(), coal.Transform3s()  # reused: setting a transform
+        # costs a quarter of constructing one
 
     def __call__(self, R_a: np.ndarray, p_a: np.ndarray, R_b: np.ndarray, p_b: np.ndarray) -> Proximity:
         """Distance between the shapes at world poses (R (3, 3), p (3,)) of their frames."""
-        Transform = self._coal.Transform3s
-        result = self._result
+        result, pose_a, pose_b = self._result, self._pose, self._pose_b
         result.clear()
-        self._compute(Transform(R_a, p_a), Transform(R_b, p_b), self._request, result)
-        return Proximity(result.min_distance, result.getNearestPoint1(), result.getNearestPoint2(), result.normal)
+        pose_a.setTransform(R_a, p_a)
+        pose_b.setTransform(R_b, p_b)
+        self._compute(pose_a, pose_b, self._request, result)
+        return Proximity(result.min_distance, result.getNearestPoint1(), result.getNearestPoint2(),
+                         result.normal.copy())
 
     def relative(self, R: np.ndarray, p: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
         """(distance, a's witness point, a-to-b normal), the two vectors in a's coordinates, for b at
         pose (R, p) relative to a. b's witness point is point_a + distance · normal. For inner loops:
-        one transform and no result object per call (the caller turns poses relative in one batch)."""
-        result = self._result
+        one transform and no result object per call (the caller turns poses relative in one batch).
+        Both vectors are copies: coal's `normal` is a view of the reused result."""
+        result, pose = self._result, self._pose
         result.clear()
-        self._compute(self._identity, self._coal.Transform3s(R, p), self._request, result)
-        return result.min_distance, result.getNearestPoint1(), result.normal
+        pose.setTransform(R, p)
+        self._compute(self._identity, pose, self._request, result)
+        return result.min_distance, result.getNearestPoint1(), result.normal.copy()
 
     def __repr__(self) -> str:
         return f"DistanceQuery(tolerance={self._request.gjk_tolerance:g})"

@@ -552,9 +552,10 @@ def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.nda
         Rn = Ra[near]
         R_rel = np.einsum("kji,kjl->kil", Rn, Rb[near])  # b's pose in a's coordinates
         p_rel = np.einsum("kji,kj->ki", Rn, Pb[near] - Pa[near])
-        local = np.empty((len(near), 2, 3))  # a's witness point and the normal, in a's coordinates
-        for j, i in enumerate(near):
-            dist[i], local[j, 0], local[j, 1] = term.queries[p[i]].relative(R_rel[j], p_rel[j])
+        queries = term.queries
+        found = [queries[q].relative(R_j, p_j) for q, R_j, p_j in zip(p[near].tolist(), R_rel, p_rel)]
+        dist[near] = [d for d, _, _ in found]
+        local = np.array([(w, n) for _, w, n in found])  # a's witness point and the normal, in a's coordinates
         world = np.einsum("kij,kwj->kwi", Rn, local)
         pa[near] = Pa[near] + world[:, 0]
         normal[near] = world[:, 1]
