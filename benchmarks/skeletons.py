@@ -32,6 +32,9 @@ CASES = [  # (scene under scenes/, domain under domains/, skeleton): the golden 
      "(grasp baxterR stick1) (hitSlide stick1 redBall table1) (grasp baxterL redBall)"),
     ("tool_use/problem-05.g", "tool_use.g",
      "(grasp baxterL blueBall) (throw baxterL blueBall) (place3 blueBall bucket)"),
+    ("tool_use/problem-06.g", "tool_use.g",
+     "(grasp baxterR box) (handover baxterR box baxterL) (hitSlide box blueBall table1) (grasp baxterR blueBall) "
+     "(throw baxterR blueBall) (place3 blueBall bucket)"),
     ("tool_use/problem-07.g", "tool_use.g",
      "(grasp baxterR stick2) (push stickTip2 redBall table1) (grasp baxterL redBall)"),
     ("creation/two-sticks.g", "tool_creation.g",

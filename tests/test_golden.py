@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 from conftest import DOMAINS, SCENES
@@ -37,6 +38,26 @@ def test_problem_05_throw_is_feasible_verified_and_lands_on_the_bucket(tmp_path:
     bucket = doc["trajectory"]["objects"]["bucket"][-1]
     assert abs(ball[0] - bucket[0]) <= 0.15 and abs(ball[1] - bucket[1]) <= 0.15  # on the .3 m plate
     assert (out / "plan.txt").read_text().splitlines()[-1].startswith("; cost = ")
+
+
+KNOCK_THEN_THROW = ("(grasp baxterR box) (handover baxterR box baxterL) (hitSlide box blueBall table1) "
+                    "(grasp baxterR blueBall) (throw baxterR blueBall) (place3 blueBall bucket)")
+
+
+def test_problem_06_box_knocks_the_ball_to_the_other_hand_which_throws_it_onto_the_bucket(tmp_path: Path):
+    out = tmp_path / "p06"
+    solved = run("solve", SCENES / "tool_use" / "problem-06.g", DOMAINS / "tool_use.g", "--skeleton",
+                 KNOCK_THEN_THROW, "-o", out)
+    assert solved.exit_code == 0, solved.output
+    checked = run("verify", out / "plan.json")
+    assert checked.exit_code == 0, checked.output
+    doc = json.loads((out / "plan.json").read_text())
+    objects = doc["trajectory"]["objects"]
+    start, ball, bucket = objects["blueBall"][0], objects["blueBall"][-1], objects["bucket"][-1]
+    assert abs(ball[0] - bucket[0]) <= 0.15 and abs(ball[1] - bucket[1]) <= 0.15  # on the .3 m plate
+    grasped = next(e["slice"] for e in doc["trajectory"]["events"] if e["frames"] == ["baxterR", "blueBall"])
+    at_grasp = objects["blueBall"][grasped]
+    assert np.hypot(at_grasp[0] - start[0], at_grasp[1] - start[1]) >= 0.05  # knocked towards baxterR
 
 
 def test_an_out_of_reach_grasp_is_reported_infeasible_not_as_an_error(tmp_path: Path):
@@ -80,7 +101,6 @@ HIT_SLIDE = "(grasp baxterR stick1) (hitSlide stick1 redBall table1) (grasp baxt
 def test_the_ball_is_brought_feasibly_verified_into_the_left_gripper(solve_once, problem_file: str, skeleton: str):
     """Problem 01 pushed with the hook; problem 04 struck with the straight stick so that it slides
     into reach."""
-    import numpy as np
 
     from lgp_cli.kin.fk import forward
     from lgp_cli.kin.so3 import quat_to_matrix
@@ -112,7 +132,6 @@ def test_a_hit_conserves_the_momentum_of_stick_and_ball_in_the_slice_arithmetic(
     """Problem 04's hitSlide at a tolerance of 1e-5: from the written slices, the horizontal momentum
     of stick and ball (the table takes up the vertical part of the blow on the ball) is the same
     before and after the hit to 1e-6 kg·m/s, and the ball leaves along the contact normal."""
-    import numpy as np
 
     out = tmp_path / "hit"
     solved = run("solve", SCENES / "tool_use" / "problem-04.g", DOMAINS / "tool_use.g", "--skeleton", HIT_SLIDE,
@@ -156,7 +175,6 @@ def test_two_short_sticks_joined_end_to_end_bring_the_ball_into_reach(tmp_path: 
 def test_the_parts_of_a_held_hook_move_rigidly_between_slices_in_lgp_verify(solve_once):
     """The hook's tip has no mode of its own (its shaft is grasped): between slices it swings with
     the shaft and the hand, as the optimizer has it, instead of cutting the chord of its own poses."""
-    import numpy as np
 
     from lgp_cli.verify.context import build_context
     from lgp_cli.verify.motion import Points
