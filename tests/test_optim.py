@@ -672,7 +672,7 @@ def test_the_optimizer_measures_a_hit_off_its_contact_normal_as_lgp_verify_does(
 
 
 def test_a_solve_whose_violation_stays_hopeless_at_a_large_penalty_ends():
-    """Once the penalty weight reaches `stall_mu`, a violation still above `hopeless` ends the solve
+    """Once the penalty weight reaches `hopeless_mu`, a violation still above `hopeless` ends the solve
     after that round (a wreck no further round mends); with the bar out of reach the same solve
     goes on to converge."""
     from lgp_cli.optim.aula import AulaOptions, solve_aula
@@ -681,11 +681,33 @@ def test_a_solve_whose_violation_stays_hopeless_at_a_large_penalty_ends():
     problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
                             "sequence", Settings(collisions="off"))
     x0 = problem.layout.x0
-    ends = solve_aula(problem.nlp, x0, AulaOptions(stall_mu=AulaOptions.mu, hopeless=0.0, inner=3))
-    goes_on = solve_aula(problem.nlp, x0, AulaOptions(stall_mu=AulaOptions.mu, hopeless=np.inf, inner=3))
+    ends = solve_aula(problem.nlp, x0, AulaOptions(hopeless_mu=AulaOptions.mu, hopeless=0.0, inner=3))
+    goes_on = solve_aula(problem.nlp, x0, AulaOptions(hopeless_mu=AulaOptions.mu, hopeless=np.inf, inner=3))
     assert ends.iterations <= 3 < goes_on.iterations
     assert max(goes_on.max_eq, goes_on.max_ineq) <= AulaOptions.tolerance
-    assert not ends.timed_out
+    assert ends.hopeless and not goes_on.hopeless and not ends.timed_out
+
+
+def test_a_wrecked_path_ends_after_its_second_round_without_another_start_guess(monkeypatch):
+    """A thrown stick that must slide into a hit passes the keyframe levels, and its path is violated by
+    20 m/s² of flight after every round and from every start guess: it ends after the second round,
+    reported as a wreck, with one path problem built (no second start guess, no fresh sequence level)."""
+    from lgp_cli.optim import solve
+
+    scene = load_scene(SCENES / "creation" / "two-sticks.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    steps = follow(problem.logic, problem.start, parse_decisions(
+        "(grasp baxterR shaftA) (throw baxterR shaftA) (hitSlideAndSit shaftA redBall table1) (grasp baxterR redBall)"))
+    built = []
+    original = solve.build_problem
+    monkeypatch.setattr(solve, "build_problem", lambda *a, **k: built.append(a[3]) or original(*a, **k))
+    plan = optimize_skeleton(World(scene), "two-sticks.g", "tool_creation.g", [str(s.decision) for s in steps],
+                             [s.geometry for s in steps], options=SolverOptions.as_lgp_solve(), build_up=True)
+    pose, sequence, path = plan.levels
+    assert pose.feasible and sequence.feasible and not path.feasible
+    assert path.hopeless and "wreck" in path.status and not path.timed_out
+    assert max(path.max_eq, path.max_ineq) >= 1.0
+    assert built.count("path") == 1
 
 
 def test_dense_and_sparse_steps_of_the_augmented_lagrangian_take_the_same_path(throw_setup, monkeypatch):

@@ -34,8 +34,9 @@ class AulaOptions:
     stall_mu: float = 1e4  # once the penalty is this large, ...
     stall_ratio: float = 0.7  # ... outer steps that leave the violation above this factor of its best,
     stall_rounds: int = 6  # this many in a row, end the solve: the constraints cannot be met
-    hopeless: float = 1.0  # a violation still this large [m, rad, m/s, ...] once the penalty is stall_mu
+    hopeless: float = 1.0  # a violation still this large [m, rad, m/s, ...] once the penalty is hopeless_mu
     # ends the solve too: a wreck (a thrown tool falling through its table) that no further round mends
+    hopeless_mu: float = 1e4
     reversal_damping: float = 1.0  # a step that turns back on the last one multiplies the damping by this:
     # a zigzag across a kink (an inequality that turns active and inactive) then shortens its steps
     damping_cap: float = 1e2  # the damping each outer round starts from, at most
@@ -50,6 +51,7 @@ class AulaResult:
     seconds: float
     multipliers: Multipliers | None = None
     timed_out: bool = False  # stopped by max_seconds before meeting the tolerance
+    hopeless: bool = False  # stopped by the `hopeless` rule
 
 
 DENSE_LIMIT = 200  # variables: below this (the keyframe levels) dense linear algebra beats scipy.sparse's overhead
@@ -112,6 +114,7 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
     damping = 1e-2
     max_eq = max_ineq = np.inf
     stalled, best = 0, np.inf
+    hopeless = False
     for _ in range(options.outer):
         damping = min(damping, options.damping_cap)  # a new λ and μ: forget how hard the last problem was
         last = None
@@ -159,7 +162,8 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
             break
         violation = max(max_eq, max_ineq)
         stalled = stalled + 1 if mu >= options.stall_mu and violation > options.stall_ratio * best else 0
-        if stalled >= options.stall_rounds or (mu >= options.stall_mu and violation >= options.hopeless):
+        hopeless = mu >= options.hopeless_mu and violation >= options.hopeless
+        if stalled >= options.stall_rounds or hopeless:
             break
         best = min(best, violation)
         lam_h = lam_h + 2 * mu * h
@@ -169,4 +173,5 @@ def solve_aula(nlp: NLP, x0: np.ndarray, options: AulaOptions = AulaOptions(),
     seconds = time.perf_counter() - start
     met = max_eq <= options.tolerance and max_ineq <= options.tolerance
     return AulaResult(x, steps, max_eq, max_ineq, seconds, state,
-                      timed_out=not met and stalled < options.stall_rounds and seconds > options.max_seconds)
+                      timed_out=not met and stalled < options.stall_rounds and not hopeless
+                      and seconds > options.max_seconds, hopeless=hopeless)

@@ -262,9 +262,12 @@ class SolverOptions:
 # takes a quarter of the steps (README). The path level ends an inner loop at steps below 3 mm
 # (or mrad): its rounds otherwise crawl on in millimetre steps against the curvature of its contact
 # constraints, which Gauss–Newton leaves out, before λ moves; as many of `benchmarks/skeletons.py`
-# stay feasible as at 1 mm, and the golden paths take half the steps (README).
+# stay feasible as at 1 mm, and the golden paths take half the steps (README). A path still violated
+# by a unit (1 m, 1 m/s², ...) after its second round is a wreck and ends there, with no further start
+# guess: the feasible paths of `benchmarks/skeletons.py` are below 0.4 by then, while a thrown tool
+# that must slide into a hit starts at 20 and stays there through every round and start guess.
 KEYFRAME_AULA = {"reversal_damping": 10.0, "damping_cap": 1.0, "stall_rounds": 3}
-PATH_AULA = {"step_tolerance": 3e-3}
+PATH_AULA = {"step_tolerance": 3e-3, "hopeless_mu": 500.0}
 
 
 def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
@@ -284,9 +287,11 @@ def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
     timed_out = first.timed_out and not feasible
     status = "augmented Lagrangian: " + ("converged" if feasible else
                                          f"time limit ({options.max_seconds:.3g} s)" if timed_out else
+                                         "a wreck (violated by a unit or more)" if first.hopeless else
                                          "constraints remain violated")
     best = (first.x, LevelResult(level, feasible, status, nlp.objective(first.x), max_eq, max_ineq,
-                                 first.iterations, first.seconds, accept, nlp.n, tuple(worst), timed_out))
+                                 first.iterations, first.seconds, accept, nlp.n, tuple(worst), timed_out,
+                                 hopeless=first.hopeless and not feasible))
     if feasible and options.polish:
         nlp.damping = options.dampings[0]
         x, polished = _solve_once(nlp, level, first.x, options)

@@ -41,6 +41,7 @@ class LevelResult:
     n_vars: int = 0
     violations: tuple[Violation, ...] = ()  # the worst few, largest first
     timed_out: bool = False  # infeasible only because the time limit came first: undecided
+    hopeless: bool = False  # so far off (a wreck) that no other start guess is tried
 
 
 @dataclass(frozen=True)

@@ -159,11 +159,13 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
     The sequence level continues the pose level's multipliers and penalty; when the path then fails,
     the sequence level is solved afresh, without them, and the path once more from there, in the time
     the path level has left: which of the two sequence solutions a path grows from is a matter of
-    luck for a local solver (measured on `benchmarks/skeletons.py`, README)."""
+    luck for a local solver (measured on `benchmarks/skeletons.py`, README). A path that is a wreck
+    (`LevelResult.hopeless`) gets neither."""
     plan = _built_up(world, scene_path, domain_path, actions, geometry, levels, settings, options, earlier, prefix,
                      build_up)
     path = plan.levels[-1] if plan.levels else None
-    if path is None or path.level != "path" or path.feasible or path.timed_out or "pose" not in plan.multipliers:
+    if path is None or path.level != "path" or path.feasible or path.timed_out or path.hopeless \
+            or "pose" not in plan.multipliers:
         return plan
     # the sequence level continued the pose level's multipliers: solve it afresh too, and the path from there
     options = options or SolverOptions()
@@ -252,7 +254,7 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
         warm = plan.multipliers.get("pose") if level == "sequence" else None
         problem, x, result, multipliers = _solve_level(world, entries, names, level, settings, options, start_guess,
                                                        budget, warm)
-        if level == "path" and prev is not None and not result.feasible and not result.timed_out:
+        if level == "path" and prev is not None and not (result.feasible or result.timed_out or result.hopeless):
             # the other start guess (`transfer`): tools held as the grasp holds them at home
             again = _solve_level(world, entries, names, level, settings, options,
                                  partial(transfer, *prev, held_as_at_home=True), budget)
