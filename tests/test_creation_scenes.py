@@ -21,6 +21,7 @@ from lgp_cli.errors import LangError
 from lgp_cli.kin.distance import DistanceQuery
 from lgp_cli.kin.fk import forward
 from lgp_cli.kin.pairs import robot_of
+from lgp_cli.kin.reach import ReachBound, reach_bound
 from lgp_cli.kin.world import World
 from lgp_cli.lang.domain import load_domain
 from lgp_cli.lang.graph import format_graph, graphs_equal
@@ -219,29 +220,9 @@ def test_tool_use_scenes_keep_their_facts():
 BALL_RADIUS = 0.02
 
 
-def arm_bounds(world: World) -> dict[str, tuple[np.ndarray, float, float, float]]:
-    """Per gripper point: (s0 axis x-y, shoulder pitch joint height, its distance from that axis, arm
-    length from it). Baxter's shoulder yaw s0 turns about a vertical axis through the upper shoulder;
-    the pitch joint s1 (lower shoulder) circles it; the gripper point is at most the sum of the three
-    fixed segment lengths s1-e1, e1-w1, w1-gripper from s1 (the rolls e0, w0, w2 keep them fixed)."""
-    out = {}
-    for side, gripper in (("left", "baxterL"), ("right", "baxterR")):
-        p = {n: world.home.position(f"{side}_{n}")[0] for n in ("upper_shoulder", "lower_shoulder", "lower_elbow",
-                                                                 "lower_forearm")}
-        g = world.home.position(gripper)[0]
-        length = (np.linalg.norm(p["lower_elbow"] - p["lower_shoulder"]) + np.linalg.norm(p["lower_forearm"]
-                  - p["lower_elbow"]) + np.linalg.norm(g - p["lower_forearm"]))
-        axis = p["upper_shoulder"][:2]
-        out[gripper] = (axis, float(p["lower_shoulder"][2]), float(np.linalg.norm(p["lower_shoulder"][:2] - axis)),
-                        float(length))
-    return out
-
-
-def reach_gap(bound: tuple[np.ndarray, float, float, float], point: np.ndarray) -> float:
-    """A lower bound [m] on the distance from the gripper point to `point` over all joint values."""
-    axis, height, offset, length = bound
-    h = float(np.linalg.norm(point[:2] - axis))
-    return float(np.hypot(max(h - offset, 0.0), point[2] - height) - length)
+def arm_bounds(world: World) -> dict[str, ReachBound]:
+    """Per gripper, the planner's own reach bound (`kin.reach`)."""
+    return {g: reach_bound(world.model, world.home, g) for g in ("baxterL", "baxterR")}
 
 
 def corners(world: World, frame: str) -> np.ndarray:
@@ -264,8 +245,16 @@ def test_the_reach_bound_holds_for_random_arm_configurations():
     q = np.random.default_rng(0).uniform(lo, hi, size=(2000, model.n_vars))
     kin = forward(model, q)
     for gripper, bound in bounds.items():
-        gaps = [reach_gap(bound, p) for p in kin.position(gripper)]  # lower bounds on a distance of 0
+        gaps = [bound.gap(p) for p in kin.position(gripper)]  # lower bounds on a distance of 0
         assert max(gaps) <= 1e-9 and max(gaps) > -0.1  # a bound, and a tight one
+        # Baxter's shoulder: s1 circles s0's vertical axis 6.9 cm out; the rolls e0, w0, w2 keep the
+        # segments s1-e1, e1-w1 and w1-gripper at fixed lengths
+        p = {n: world.home.position(f"{'left' if gripper == 'baxterL' else 'right'}_{n}")[0]
+             for n in ("upper_shoulder", "lower_shoulder", "lower_elbow", "lower_forearm")}
+        ends = [p["lower_shoulder"], p["lower_elbow"], p["lower_forearm"], world.home.position(gripper)[0]]
+        segments = sum(np.linalg.norm(b - a) for a, b in zip(ends, ends[1:]))
+        assert bound.radius == pytest.approx(np.linalg.norm(p["lower_shoulder"][:2] - p["upper_shoulder"][:2]))
+        assert bound.length == pytest.approx(segments)
 
 
 PIECES = {"stick": ["stick", "stickEnd"], "tip": ["tipBase", "stickTip"], "A": ["shaftA", "endA"],
@@ -283,7 +272,7 @@ OUT_OF_REACH: dict[str, list[tuple[list[str], list[str]]]] = {
 def test_the_ball_is_out_of_reach_of_the_grippers_and_of_short_pieces(path: Path):
     world = world_of(path)
     ball = world.home.position("redBall")[0]
-    gaps = [reach_gap(b, ball) for b in arm_bounds(world).values()]
+    gaps = [b.gap(ball) for b in arm_bounds(world).values()]
     assert min(gaps) > 0.15, gaps  # the gripper point would need to come within ~3.5 cm
     cases = OUT_OF_REACH.get(rel(path), [])
     if "tipBase" in world.scene.frames and "attached=" not in path.read_text():

@@ -688,11 +688,12 @@ def test_a_solve_whose_violation_stays_hopeless_at_a_large_penalty_ends():
     assert ends.hopeless and not goes_on.hopeless and not ends.timed_out
 
 
-def test_a_wrecked_path_ends_after_its_second_round_without_another_start_guess(monkeypatch):
+def test_a_wrecked_path_ends_after_its_first_round_without_another_start_guess(monkeypatch):
     """A thrown stick that must slide into a hit passes the keyframe levels, and its path is violated by
-    20 m/s² of flight after every round and from every start guess: it ends after the second round,
+    20 m/s² of flight after every round and from every start guess: it ends after the first round,
     reported as a wreck, with one path problem built (no second start guess, no fresh sequence level)."""
     from lgp_cli.optim import solve
+    from lgp_cli.optim.aula import AulaOptions
 
     scene = load_scene(SCENES / "creation" / "two-sticks.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
@@ -706,7 +707,7 @@ def test_a_wrecked_path_ends_after_its_second_round_without_another_start_guess(
     pose, sequence, path = plan.levels
     assert pose.feasible and sequence.feasible and not path.feasible
     assert path.hopeless and "wreck" in path.status and not path.timed_out
-    assert max(path.max_eq, path.max_ineq) >= 1.0
+    assert max(path.max_eq, path.max_ineq) >= 1.0 and path.iterations <= AulaOptions.inner  # one round
     assert built.count("path") == 1
 
 

@@ -183,6 +183,32 @@ def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_t
     assert search._pop_path() == (hit_left, levels)
 
 
+def test_a_path_that_ran_out_of_time_comes_back_before_a_pattern_that_keeps_failing_and_before_pose_bounds():
+    """The throw's path ran out of its short first limit once; the hits' rules have failed three times:
+    the throw gets its longer try first, and path candidates come before pose bounds of goals."""
+    from lgp_cli.search.mbts import _pattern
+
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
+    for _ in range(3):
+        for node in list(search._expand):
+            if node.depth < 3:
+                search._expand_node(node)
+            search._expand.remove(node)
+    goals = {n.skeleton(): n for n in search._pose}
+    throw = goals[("(grasp baxterL blueBall)", "(throw baxterL blueBall)", "(place3 blueBall bucket)")]
+    hit = goals[("(grasp baxterL stick)", "(hit stick blueBall)", "(place3 blueBall bucket)")]
+    search._path = [(3.0, throw), (1.0, hit)]
+    search._attempts[throw.id] = 1
+    search._pattern_failures[_pattern(throw)] = 1  # its own time-out
+    search._pattern_failures[_pattern(hit)] = 3
+    levels = ("pose", "sequence", "path")
+    assert search._next_task() == (throw, levels)
+    assert search._next_task() == (hit, levels)
+    assert search._next_task()[1] == ("pose",)
+
+
 def test_an_ordered_search_with_two_workers_applies_the_same_bounds_in_the_same_order():
     """`ordered` (`--deterministic`): two runs with two worker processes compute the same bounds with
     the same verdicts in the same order, up to the first solution."""

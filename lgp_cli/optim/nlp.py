@@ -263,11 +263,11 @@ class SolverOptions:
 # (or mrad): its rounds otherwise crawl on in millimetre steps against the curvature of its contact
 # constraints, which Gauss–Newton leaves out, before λ moves; as many of `benchmarks/skeletons.py`
 # stay feasible as at 1 mm, and the golden paths take half the steps (README). A path still violated
-# by a unit (1 m, 1 m/s², ...) after its second round is a wreck and ends there, with no further start
-# guess: the feasible paths of `benchmarks/skeletons.py` are below 0.4 by then, while a thrown tool
+# by a unit (1 m, 1 m/s², ...) after its first round is a wreck and ends there, with no further start
+# guess: the feasible paths of `benchmarks/skeletons.py` are below 0.5 by then, while a thrown tool
 # that must slide into a hit starts at 20 and stays there through every round and start guess.
 KEYFRAME_AULA = {"reversal_damping": 10.0, "damping_cap": 1.0, "stall_rounds": 3}
-PATH_AULA = {"step_tolerance": 3e-3, "hopeless_mu": 500.0}
+PATH_AULA = {"step_tolerance": 3e-3, "hopeless_mu": 100.0}  # the first round's penalty (AulaOptions.mu)
 
 
 def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,

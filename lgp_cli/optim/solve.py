@@ -32,6 +32,7 @@ from .features import SHARP_ROUNDING, Impulse
 from .layout import Layout
 from .modes import DYNAMIC_KINDS, ModePlan
 from .nlp import Multipliers, SolverOptions, solve_nlp
+from .reach import out_of_reach
 from .result import LEVELS, Event, LevelResult, Plan, Trajectory, Violation
 from .skeleton import SkeletonEntry, build_skeleton
 from .timing import TimeGrid
@@ -289,6 +290,12 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
     weight of the equality rows push a long tool deep into the table, a poor place to meet hard
     inequalities: README), then the collision re-check."""
     problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
+    far = out_of_reach(world, problem) if level != "path" else []
+    if far:  # decided without a solve: no configuration meets these keyframes
+        x = problem.layout.x0
+        return problem, x, LevelResult(level, False, "out of reach (no solve: the arms' reach bound)",
+                                       problem.nlp.objective(x), far[0].amount, 0.0, 0, 0.0, budget().tolerance,
+                                       problem.nlp.n, tuple(far[:5]), hopeless=True), None
     x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0, budget, warm)
     keep: frozenset = frozenset()
     for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue

@@ -40,8 +40,8 @@ class SearchOptions:
     solver: SolverOptions = field(default_factory=SolverOptions)
     workers: int = 1  # bound computations in parallel processes (1: in this process)
     path_budget: float = 5.0  # [s] a path bound's first time limit; one that runs out is tried again
-    # later with three times as long, up to solver.max_seconds, after the candidates not yet tried: every
-    # candidate gets a short try before any gets a long one (a failing hit no longer holds up the push)
+    # later with three times as long, up to solver.max_seconds (`_pop_path`): a failing hit no longer
+    # holds up the push
     ordered: bool = False  # apply path bounds in submission order too (workers then wait for them)
 
 
@@ -202,11 +202,10 @@ class Search:
     # -- the loop ------------------------------------------------------------------------
     def _next_task(self, allow_path: bool = True) -> tuple[Node, tuple[str, ...]] | None:
         """The next bound to compute: the cheapest sequence candidate (cheap, and its cost ranks the
-        path candidates), then the best path candidate not yet tried (`_pop_path`), then pose bounds of goal
-        skeletons (`_pose_target`), and last path candidates that ran out of time before. Nodes already
-        being computed wait. Path bounds only when `allow_path` (they take longest: half the workers
-        at most, so the others keep exploring)."""
-        task = self._pop(self._seq, ("pose", "sequence")) or (self._pop_path(first_try=True) if allow_path else None)
+        path candidates), then the best path candidate (`_pop_path`), then pose bounds of goal
+        skeletons (`_pose_target`). Nodes already being computed wait. Path bounds only when
+        `allow_path` (they take longest: half the workers at most, so the others keep exploring)."""
+        task = self._pop(self._seq, ("pose", "sequence")) or (self._pop_path() if allow_path else None)
         if task is not None:
             return task
         for node in list(self._pose):
@@ -223,7 +222,7 @@ class Search:
                     node.infeasible, node.why = True, _reason(result)
             elif target.id not in self._busy:
                 return target, ("pose",)
-        return self._pop_path() if allow_path else None
+        return None
 
     def _pose_target(self, goal: Node) -> Node | None:
         """The next pose bound for a goal skeleton: the whole skeleton first (its solution shows every
@@ -253,16 +252,17 @@ class Search:
                 heapq.heappush(queue, entry)
         return None
 
-    def _pop_path(self, first_try: bool = False) -> tuple[Node, tuple[str, ...]] | None:
-        """The next path candidate: fewest time-outs of its own first, then fewest failed path bounds
-        among skeletons of the same rules (a pattern whose paths fail, such as a throw that must
-        hit, waits behind patterns not yet tried), then the cheapest sequence bound, then the oldest."""
+    def _pop_path(self) -> tuple[Node, tuple[str, ...]] | None:
+        """The next path candidate: fewest failed path bounds among skeletons of the same rules plus
+        its own time-outs first (a pattern whose paths fail, such as a throw that must hit, waits
+        behind patterns not yet tried; a candidate that ran out of its short first limit comes back,
+        with three times as long, before a pattern that keeps failing gets one more try), then the
+        cheapest sequence bound, then the oldest."""
         self._path = [entry for entry in self._path if not entry[1].infeasible]
-        free = [entry for entry in self._path if entry[1].id not in self._busy
-                and not (first_try and self._attempts.get(entry[1].id, 0))]
+        free = [entry for entry in self._path if entry[1].id not in self._busy]
         if not free:
             return None
-        best = min(free, key=lambda e: (self._attempts.get(e[1].id, 0), self._pattern_failures[_pattern(e[1])],
+        best = min(free, key=lambda e: (self._attempts.get(e[1].id, 0) + self._pattern_failures[_pattern(e[1])],
                                         e[0], e[1].id))
         self._path.remove(best)
         return best[1], ("pose", "sequence", "path")
