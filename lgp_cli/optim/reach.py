@@ -46,8 +46,9 @@ def out_of_reach(world: World, problem) -> list[Violation]:
             holder, extent = holder_or_tool, 0.0
         else:
             held = _held_by(model, world.model, holder_or_tool)
-            if held is None:
-                continue  # a tool not in a hand (sliding, flying): no bound
+            if held is None or not held[1]:
+                continue  # a tool not in a hand (sliding, flying), or the hand itself (its fingers reach
+                # beyond the gripper point): no bound
             holder, links = held
             extent = sum(_diameter(world, model, link) for link in links)
         if holder not in bounds:
