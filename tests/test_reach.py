@@ -77,3 +77,13 @@ def test_an_out_of_reach_keyframe_level_is_decided_without_a_solve():
     (pose,) = plan.levels
     assert not pose.feasible and pose.iterations == 0 and "out of reach" in pose.status
     assert pose.violations[0].feature == "out of reach (touch)"
+
+
+def test_a_touch_by_the_hand_itself_is_not_bounded():
+    """The fingers reach beyond the gripper point, so the bound says nothing about a hand's own touch."""
+    from dataclasses import replace
+
+    world, _, grasp = two_sticks("(grasp baxterR redBall)")
+    inside = next(e for e in grasp.entries if e.symbol == "inside")
+    grasp.entries = [replace(inside, symbol="touch")]
+    assert out_of_reach(world, grasp) == []
