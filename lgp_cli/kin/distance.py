@@ -85,6 +85,13 @@ def bounding_box(geometry) -> np.ndarray:
     return np.concatenate(((lo + hi) / 2, (hi - lo) / 2))
 
 
+def bounding_sphere(geometry) -> tuple[np.ndarray, float]:
+    """Centre (3,) in the shape's frame [m] and radius [m] of a sphere around a coal geometry's local
+    bounding box (swept-sphere radius included)."""
+    geometry.computeLocalAABB()
+    return np.asarray(geometry.aabb_center, dtype=float).copy(), float(geometry.aabb_radius)
+
+
 def box_gaps(R_a: np.ndarray, p_a: np.ndarray, box_a: np.ndarray, R_b: np.ndarray, p_b: np.ndarray,
              box_b: np.ndarray) -> np.ndarray:
     """(k,) lower bounds of the distances of k shape pairs from their frames' poses (R (k, 3, 3),

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..kin.distance import DistanceQuery, bounding_box, box_gaps
+from ..kin.distance import DistanceQuery, bounding_box, bounding_sphere, box_gaps
 from ..kin.shapes import core_box
 from ..kin.world import World
 from ..lang.scene import DEFAULT_MASS
@@ -586,10 +586,3 @@ def _collisions(world: World, layout: Layout, contacts: tuple | None, grid: Time
     return [Collisions("collision", "sos", (), slices, scale=PENALTY_SCALE, pairs=pairs, pair_slices=pair_slices,
                        queries=queries, spheres=spheres, boxes=boxes, margin=PENALTY_MARGIN,
                        broad=PENALTY_MARGIN)]
-
-
-def bounding_sphere(geometry) -> tuple[np.ndarray, float]:
-    """Centre (3,) in the shape's frame [m] and radius [m] of a sphere around a coal geometry's local
-    bounding box (swept-sphere radius included)."""
-    geometry.computeLocalAABB()
-    return np.asarray(geometry.aabb_center, dtype=float).copy(), float(geometry.aabb_radius)

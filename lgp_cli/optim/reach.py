@@ -14,7 +14,7 @@ import itertools
 
 import numpy as np
 
-from ..kin.distance import bounding_box
+from ..kin.distance import bounding_box, bounding_sphere
 from ..kin.model import KinModel
 from ..kin.pairs import robot_of
 from ..kin.reach import ReachBound, reach_bound
@@ -38,6 +38,8 @@ def out_of_reach(world: World, problem) -> list[Violation]:
         if s < 0:
             continue
         holder_or_tool, obj = e.frames
+        if obj not in shaped:
+            continue
         before = world.model if s == 0 else layout.trees[layout.tree_of[s - 1]].model
         if obj not in before.index or before.link_of[before.index[obj]] != before.n_links:
             continue  # the object has moved (or moves with something) by then: no fixed position to bound
@@ -55,8 +57,6 @@ def out_of_reach(world: World, problem) -> list[Violation]:
             bounds[holder] = reach_bound(world.model, world.home, holder)
         bound = bounds[holder]
         if bound is None:
-            continue
-        if obj not in shaped:
             continue
         centre, radius = _sphere(world, obj)
         gap = bound.gap(centre) - extent - radius
@@ -96,7 +96,6 @@ def _diameter(world: World, model: KinModel, link: int) -> float:
 
 
 def _sphere(world: World, frame: str) -> tuple[np.ndarray, float]:
-    """Centre (3,) and radius [m] of a sphere around a frame's shape at home."""
-    box = bounding_box(world.shape(frame).geometry)
-    centre = world.home.rotation(frame)[0] @ box[:3] + world.home.position(frame)[0]
-    return centre, float(np.linalg.norm(box[3:]))
+    """World centre (3,) and radius [m] of the sphere around a frame's shape at home."""
+    centre, radius = bounding_sphere(world.shape(frame).geometry)
+    return world.home.rotation(frame)[0] @ centre + world.home.position(frame)[0], radius
