@@ -541,12 +541,13 @@ def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.nda
     dist = length - sa[:, 3] - sb[:, 3]
     normal = diff / np.maximum(length, 1e-12)[:, None]
     near = np.nonzero(dist <= term.broad)[0]
+    graded = np.ones(len(dist), dtype=bool)  # rows with a gradient
     if len(near) and len(term.boxes):  # bounding boxes next: far tighter than spheres above a wide table
         boxes = term.boxes[p[near]]
         gap = box_gaps(Ra[near], Pa[near], boxes[:, 0], Rb[near], Pb[near], boxes[:, 1])
         clear = gap > term.broad
         dist[near[clear]] = term.broad  # at least this far apart: an inactive row, without a gradient
-        normal[near[clear]] = 0.0
+        graded[near[clear]] = False
         near = near[~clear]
     if len(near):
         Rn = Ra[near]
@@ -561,7 +562,10 @@ def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.nda
         normal[near] = world[:, 1]
         pb[near] = pa[near] + dist[near, None] * normal[near]
     idx = kin.model.frame_index(frames)
-    J = kin.point_jacobian_along(idx[ib], r, pb, normal) - kin.point_jacobian_along(idx[ia], r, pa, normal)
+    J = np.zeros((len(dist), kin.model.n_vars))
+    g = np.nonzero(graded)[0]
+    J[g] = kin.point_jacobian_along(idx[ib[g]], r[g], pb[g], normal[g]) \
+        - kin.point_jacobian_along(idx[ia[g]], r[g], pa[g], normal[g])
     return term.margin - dist, -J  # d distance = n·(J_b(p_b) − J_a(p_a)), through witness points or sphere centres
 
 
