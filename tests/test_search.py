@@ -183,6 +183,37 @@ def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_t
     assert search._pop_path() == (hit_left, levels)
 
 
+def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_rules():
+    """A hit's path bound that ran out of its first limit waits behind the throw and behind the other
+    hit of the same rules (not yet tried), though it bounds cheapest: a time-out says nothing of the
+    rules, unlike a failure (`test_path_candidates_of_rules_whose_paths_failed_wait...`)."""
+    from lgp_cli.optim.result import Plan
+
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
+
+    def goal(*decisions):
+        node = search.root
+        for decision in decisions:
+            search._expand_node(node)
+            node = next(c for c in node.children if c.decision == decision)
+        return node
+
+    land = "(place3 blueBall bucket)"
+    hit_right = goal("(grasp baxterR stick)", "(hit stick blueBall)", land)
+    hit_left = goal("(grasp baxterL stick)", "(hit stick blueBall)", land)
+    throw = goal("(grasp baxterL blueBall)", "(throw baxterL blueBall)", land)
+    search._path = [(3.0, throw), (2.0, hit_left), (1.0, hit_right)]
+    levels = ("pose", "sequence", "path")
+    assert search._pop_path() == (hit_right, levels)
+    ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
+    late = LevelResult("path", False, "time limit", 9.0, 0.2, 0.0, 100, 5.0, 1e-3, timed_out=True)
+    search._apply(hit_right, levels, Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late]))
+    assert not hit_right.infeasible and search.stats.retried == 1
+    assert [search._pop_path() for _ in range(3)] == [(hit_left, levels), (throw, levels), (hit_right, levels)]
+
+
 def test_a_path_that_ran_out_of_time_comes_back_before_a_pattern_that_keeps_failing_and_before_pose_bounds():
     """The throw's path ran out of its short first limit once; the hits' rules have failed three times:
     the throw gets its longer try first, and path candidates come before pose bounds of goals."""
@@ -201,7 +232,6 @@ def test_a_path_that_ran_out_of_time_comes_back_before_a_pattern_that_keeps_fail
     hit = goals[("(grasp baxterL stick)", "(hit stick blueBall)", "(place3 blueBall bucket)")]
     search._path = [(3.0, throw), (1.0, hit)]
     search._attempts[throw.id] = 1
-    search._pattern_failures[_pattern(throw)] = 1  # its own time-out
     search._pattern_failures[_pattern(hit)] = 3
     levels = ("pose", "sequence", "path")
     assert search._next_task() == (throw, levels)

@@ -286,7 +286,7 @@ class Search:
             self.stats.retried += 1
         else:
             (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
-        if level == "path" and not ok:
+        if level == "path" and not ok and not undecided:  # a time-out is the candidate's, not its rules'
             self._pattern_failures[_pattern(node)] += 1
         if node.infeasible:
             return  # ruled out meanwhile by a learned fact
