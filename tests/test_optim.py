@@ -181,8 +181,8 @@ def test_a_path_whose_second_start_guess_ran_out_of_time_is_undecided(monkeypatc
     world, steps = world_and_steps("problem-05.g", THROW)
     real, calls = solve._solve_level, []
 
-    def first_fails_second_times_out(*args):
-        problem, x, result, multipliers = real(*args)
+    def first_fails_second_times_out(*args, **kwargs):
+        problem, x, result, multipliers = real(*args, **kwargs)
         calls.append(result.level)
         if result.level != "path":
             return problem, x, result, multipliers
@@ -725,3 +725,21 @@ def test_dense_and_sparse_steps_of_the_augmented_lagrangian_take_the_same_path(t
     sparse = aula.solve_aula(problem.nlp, problem.layout.x0)
     assert dense.iterations == sparse.iterations and dense.max_eq <= 1e-3
     assert np.allclose(dense.x, sparse.x, atol=1e-8)
+
+
+def test_a_path_that_ran_out_of_time_resumes_where_it_stopped(throw_setup):
+    """A path level cut short by its time limit records where it stopped (`Plan.resume`); given that
+    plan as `earlier`, a retry with more time continues from there, on the same start guess, and needs
+    fewer steps than a path solved afresh."""
+    from lgp_cli.optim.solve import PathResume
+
+    world, steps = throw_setup
+    args = (world, "p05", "d", [str(s.decision) for s in steps], [s.geometry for s in steps])
+    keyframes = optimize_skeleton(*args, levels=("pose", "sequence"), options=SolverOptions.as_lgp_solve())
+    short = optimize_skeleton(*args, options=SolverOptions.as_lgp_solve(max_seconds=0.5), earlier=keyframes)
+    assert short.levels[-1].timed_out and isinstance(short.resume, PathResume) and short.resume.guess == 0
+    assert np.array_equal(short.resume.x, short.solutions["path"])
+    resumed = optimize_skeleton(*args, options=SolverOptions.as_lgp_solve(), earlier=short)
+    fresh = optimize_skeleton(*args, options=SolverOptions.as_lgp_solve(), earlier=keyframes)
+    assert resumed.feasible and fresh.feasible and resumed.resume is None
+    assert resumed.levels[-1].iterations < fresh.levels[-1].iterations

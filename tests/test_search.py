@@ -186,7 +186,8 @@ def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_t
 def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_rules():
     """A hit's path bound that ran out of its first limit waits behind the throw and behind the other
     hit of the same rules (not yet tried), though it bounds cheapest: a time-out says nothing of the
-    rules, unlike a failure (`test_path_candidates_of_rules_whose_paths_failed_wait...`)."""
+    rules, unlike a failure (`test_path_candidates_of_rules_whose_paths_failed_wait...`). Its retry
+    gets the attempt that ran out as `earlier`, to resume it."""
     from lgp_cli.optim.result import Plan
 
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
@@ -209,8 +210,10 @@ def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_r
     assert search._pop_path() == (hit_right, levels)
     ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
     late = LevelResult("path", False, "time limit", 9.0, 0.2, 0.0, 100, 5.0, 1e-3, timed_out=True)
-    search._apply(hit_right, levels, Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late]))
+    stopped = Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late], resume="where it stopped")
+    search._apply(hit_right, levels, stopped)
     assert not hit_right.infeasible and search.stats.retried == 1
+    assert search._earlier(hit_right, levels) is stopped  # the retry resumes it
     assert [search._pop_path() for _ in range(3)] == [(hit_left, levels), (throw, levels), (hit_right, levels)]
 
 

@@ -101,6 +101,8 @@ class Plan:
     solutions: dict = field(default_factory=dict, repr=False)  # level -> decision vector x (not written out)
     multipliers: dict = field(default_factory=dict, repr=False)  # keyframe level -> its augmented-Lagrangian
     # state (optim.nlp.Multipliers), which the next level continues (not written out)
+    resume: object | None = field(default=None, repr=False)  # a path level that ran out of time: where
+    # it stopped (optim.solve.PathResume), which a retry given this plan as `earlier` continues (not written out)
 
     @property
     def feasible(self) -> bool:

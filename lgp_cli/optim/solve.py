@@ -151,7 +151,8 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
                       settings: Settings | None = None, options: SolverOptions | None = None,
                       earlier: Plan | None = None, prefix: Plan | None = None, build_up: bool = False) -> Plan:
     """Optimize the skeleton whose decision k added the literals geometry[k-1], level by level.
-    Levels that `earlier` (the same skeleton, same settings) already solved are taken from it. The
+    Levels that `earlier` (the same skeleton, same settings) already solved are taken from it, and a
+    path level it ran out of time on is resumed (`Plan.resume`). The
     first level starts from `prefix`'s solution of that level, if given: a plan of the first
     decisions of this skeleton, so that one more decision continues where they ended.
     With `build_up`, a first level that fails from the start configuration is solved again action by
@@ -193,6 +194,21 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
 
 
 MIN_SECONDS = 0.5  # a path level's time left below which a further attempt is not begun
+
+
+@dataclass(frozen=True)
+class PathResume:
+    """Where a path level ran out of time, for a retry with more time to continue instead of replaying
+    the same iterates: the start guess it was on (0: tools as the sequence level grasped them, 1: held
+    as at home), its solution so far, multipliers and penalty, and the collision pairs it watched."""
+
+    guess: int
+    x: np.ndarray
+    multipliers: Multipliers
+    keep: frozenset
+
+    def __repr__(self) -> str:
+        return f"PathResume(guess {self.guess}, {len(self.x)} variables, mu={self.multipliers.mu:g})"
 
 
 def _built_up(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
@@ -253,20 +269,33 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
         # the sequence level has the pose level's constraint rows: it continues their multipliers and
         # penalty, and so starts where the pose level's constraints hold instead of trading them for costs
         warm = plan.multipliers.get("pose") if level == "sequence" else None
-        problem, x, result, multipliers = _solve_level(world, entries, names, level, settings, options, start_guess,
-                                                       budget, warm)
-        if level == "path" and prev is not None and not (result.feasible or result.timed_out or result.hopeless):
+        resume = earlier.resume if level == "path" and earlier is not None else None
+        guess = 0 if resume is None else resume.guess
+        resumed = {} if resume is None else {"warm": resume.multipliers, "keep": resume.keep, "x0": resume.x}
+        if guess == 0:  # a resumed attempt continues on the same rows: built from the same start guess
+            problem, x, result, multipliers = _solve_level(world, entries, names, level, settings, options,
+                                                           start_guess, budget, **(resumed or {"warm": warm}))
+        if level == "path" and prev is not None and (guess == 1 or not (result.feasible or result.timed_out
+                                                                         or result.hopeless)):
             # the other start guess (`transfer`): tools held as the grasp holds them at home
             again = _solve_level(world, entries, names, level, settings, options,
-                                 partial(transfer, *prev, held_as_at_home=True), budget)
-            iterations = result.iterations + again[2].iterations
-            if again[2].feasible:
+                                 partial(transfer, *prev, held_as_at_home=True), budget,
+                                 **(resumed if guess == 1 else {}))
+            if guess == 1:  # resumed on the second guess: the first failed in the attempt before
                 problem, x, result, multipliers = again
-                result = replace(result, status=result.status + ", from the second start guess")
-            elif again[2].timed_out:  # the time ran out before the second guess was tried: undecided
-                result = replace(result, timed_out=True, status=result.status + "; no time left for the second "
-                                 "start guess")
-            result = replace(result, iterations=iterations)
+            else:
+                iterations = result.iterations + again[2].iterations
+                if again[2].feasible:
+                    problem, x, result, multipliers = again
+                    result = replace(result, status=result.status + ", from the second start guess")
+                elif again[2].timed_out:  # the time ran out before the second guess was solved: undecided
+                    problem, x, multipliers = again[0], again[1], again[3]
+                    result = replace(result, timed_out=True, status=result.status + "; no time left for the "
+                                     "second start guess")
+                result = replace(result, iterations=iterations)
+            guess = 1
+        if level == "path" and result.timed_out and multipliers is not None:
+            plan.resume = PathResume(guess, x, multipliers, frozenset(problem.watched))
         plan.timings[level] = time.perf_counter() - t0
         if level == "path":  # its stages, start guesses and collision re-checks: the level's wall time
             result = replace(result, seconds=plan.timings[level])
@@ -283,21 +312,23 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
 
 
 def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], level: str, settings: Settings,
-                 options: SolverOptions, start_guess, budget, warm: Multipliers | None = None
+                 options: SolverOptions, start_guess, budget, warm: Multipliers | None = None,
+                 keep: frozenset = frozenset(), x0: np.ndarray | None = None
                  ) -> tuple[Problem, np.ndarray, LevelResult, Multipliers]:
     """One level from a start guess (and `warm`, an earlier level's multipliers of the same rows),
     collisions hard from the start at the path level (a penalty stage before them let the rising
     weight of the equality rows push a long tool deep into the table, a poor place to meet hard
-    inequalities: README), then the collision re-check."""
-    problem = build_problem(world, entries, names, level, settings, x_init=start_guess)
+    inequalities: README), then the collision re-check. `keep`: collision pairs watched besides those
+    near the start guess; `x0`: where the solve starts instead of the start guess (a resumed attempt's
+    solution, on the rows the start guess gives)."""
+    problem = build_problem(world, entries, names, level, settings, x_init=start_guess, keep_pairs=keep)
     far = out_of_reach(world, problem) if level != "path" else []
     if far:  # decided without a solve: no configuration meets these keyframes
         x = problem.layout.x0
         return problem, x, LevelResult(level, False, "out of reach (no solve: the arms' reach bound)",
                                        problem.nlp.objective(x), far[0].amount, 0.0, 0, 0.0, budget().tolerance,
                                        problem.nlp.n, tuple(far[:5]), hopeless=True), None
-    x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0, budget, warm)
-    keep: frozenset = frozenset()
+    x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0 if x0 is None else x0, budget, warm)
     for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
         missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
         if not missed:

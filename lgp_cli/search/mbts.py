@@ -99,6 +99,7 @@ class Search:
         self._path: list[tuple[float, Node]] = []  # (sequence cost, node): path candidates (`_pop_path`)
         self._pattern_failures: Counter = Counter()  # rules of a skeleton -> its path bounds that failed
         self._attempts: dict[int, int] = {}  # node id -> path bounds that ran out of time
+        self._timed_out: dict[int, Plan] = {}  # node id -> its last path bound, which ran out of time
         self._start = 0.0
 
     # -- bounds --------------------------------------------------------------------------
@@ -125,7 +126,10 @@ class Search:
         return replace(solver, max_seconds=budget)
 
     def _earlier(self, node: Node, levels: tuple[str, ...]) -> Plan | None:
-        """The cached plan of the level below, whose solutions the new bound continues from."""
+        """The cached plan of the level below, whose solutions the new bound continues from; for a
+        path bound tried again, the attempt that ran out of time, which it resumes (`PathResume`)."""
+        if levels[-1] == "path" and node.id in self._timed_out:
+            return self._timed_out[node.id]
         return self.cache.get((node.skeleton(), levels[-2])) if len(levels) > 1 else None
 
     def _prefix(self, node: Node, levels: tuple[str, ...]) -> Plan | None:
@@ -290,9 +294,13 @@ class Search:
             self._pattern_failures[_pattern(node)] += 1
         if node.infeasible:
             return  # ruled out meanwhile by a learned fact
+        if level == "path" and not undecided:
+            self._timed_out.pop(node.id, None)
         if undecided:
             self._attempts[node.id] = self._attempts.get(node.id, 0) + 1  # again, later, longer
             del self.cache[(node.skeleton(), level)]
+            if plan.resume is not None:  # where it stopped: the next attempt continues from there
+                self._timed_out[node.id] = plan
             self._path.append((plan.levels[-2].cost, node))
         elif not ok and level == "pose" and node.terminal and self._pose_target(node) is not None:
             self._goal_failed[node.id] = result  # ruled out once its prefixes are decided (_next_task)
