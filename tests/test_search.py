@@ -16,6 +16,7 @@ from lgp_cli.logic.problem import make_problem
 from lgp_cli.optim.build import Settings
 from lgp_cli.optim.result import LevelResult
 from lgp_cli.search.mbts import Search, SearchOptions
+from lgp_cli.search.tree import Node
 
 
 def test_an_out_of_reach_goal_is_exhausted_with_a_report(tmp_path: Path):
@@ -152,11 +153,8 @@ def test_a_path_bound_out_of_time_is_undecided_and_tried_again_longer():
     assert solution.plan.levels[-1].feasible and not solution.node.infeasible
 
 
-def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_tried():
-    """A failed path bound of a hit into flight sends the other hits of the same rules behind the
-    throw, though they bound cheaper at the sequence level; among equals the cheaper goes first."""
-    from lgp_cli.optim.result import Plan
-
+def _p05_hits_and_throw() -> tuple[Search, Node, Node, Node]:
+    """A search on problem 05 and three of its goal nodes: the stick's hit with either arm, the throw."""
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
     search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
@@ -169,9 +167,17 @@ def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_t
         return node
 
     land = "(place3 blueBall bucket)"
-    hit_right = goal("(grasp baxterR stick)", "(hit stick blueBall)", land)
-    hit_left = goal("(grasp baxterL stick)", "(hit stick blueBall)", land)
-    throw = goal("(grasp baxterL blueBall)", "(throw baxterL blueBall)", land)
+    return (search, goal("(grasp baxterR stick)", "(hit stick blueBall)", land),
+            goal("(grasp baxterL stick)", "(hit stick blueBall)", land),
+            goal("(grasp baxterL blueBall)", "(throw baxterL blueBall)", land))
+
+
+def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_tried():
+    """A failed path bound of a hit into flight sends the other hits of the same rules behind the
+    throw, though they bound cheaper at the sequence level; among equals the cheaper goes first."""
+    from lgp_cli.optim.result import Plan
+
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
     search._path = [(3.0, throw), (2.0, hit_left), (1.0, hit_right)]
     levels = ("pose", "sequence", "path")
     assert search._pop_path() == (hit_right, levels)
@@ -190,21 +196,7 @@ def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_r
     gets the attempt that ran out as `earlier`, to resume it."""
     from lgp_cli.optim.result import Plan
 
-    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
-    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
-    search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
-
-    def goal(*decisions):
-        node = search.root
-        for decision in decisions:
-            search._expand_node(node)
-            node = next(c for c in node.children if c.decision == decision)
-        return node
-
-    land = "(place3 blueBall bucket)"
-    hit_right = goal("(grasp baxterR stick)", "(hit stick blueBall)", land)
-    hit_left = goal("(grasp baxterL stick)", "(hit stick blueBall)", land)
-    throw = goal("(grasp baxterL blueBall)", "(throw baxterL blueBall)", land)
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
     search._path = [(3.0, throw), (2.0, hit_left), (1.0, hit_right)]
     levels = ("pose", "sequence", "path")
     assert search._pop_path() == (hit_right, levels)

@@ -252,7 +252,6 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
     start = time.perf_counter()
     for level in levels:
         t0 = time.perf_counter()
-        start_guess = None if prev is None else partial(transfer, *prev)
         done = earlier.levels[len(plan.levels)] if earlier is not None and len(earlier.levels) > len(plan.levels) \
             else None
         if done is not None and done.level == level and level in earlier.solutions and done.feasible:
@@ -269,33 +268,15 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
         # the sequence level has the pose level's constraint rows: it continues their multipliers and
         # penalty, and so starts where the pose level's constraints hold instead of trading them for costs
         warm = plan.multipliers.get("pose") if level == "sequence" else None
-        resume = earlier.resume if level == "path" and earlier is not None else None
-        guess = 0 if resume is None else resume.guess
-        resumed = {} if resume is None else {"warm": resume.multipliers, "keep": resume.keep, "x0": resume.x}
-        if guess == 0:  # a resumed attempt continues on the same rows: built from the same start guess
+        if level == "path":
+            problem, x, result, multipliers, guess = _solve_path(world, entries, names, settings, options, prev,
+                                                                 budget, earlier.resume if earlier else None)
+            if result.timed_out and multipliers is not None:
+                plan.resume = PathResume(guess, x, multipliers, frozenset(problem.watched))
+        else:
+            start_guess = None if prev is None else partial(transfer, *prev)
             problem, x, result, multipliers = _solve_level(world, entries, names, level, settings, options,
-                                                           start_guess, budget, **(resumed or {"warm": warm}))
-        if level == "path" and prev is not None and (guess == 1 or not (result.feasible or result.timed_out
-                                                                         or result.hopeless)):
-            # the other start guess (`transfer`): tools held as the grasp holds them at home
-            again = _solve_level(world, entries, names, level, settings, options,
-                                 partial(transfer, *prev, held_as_at_home=True), budget,
-                                 **(resumed if guess == 1 else {}))
-            if guess == 1:  # resumed on the second guess: the first failed in the attempt before
-                problem, x, result, multipliers = again
-            else:
-                iterations = result.iterations + again[2].iterations
-                if again[2].feasible:
-                    problem, x, result, multipliers = again
-                    result = replace(result, status=result.status + ", from the second start guess")
-                elif again[2].timed_out:  # the time ran out before the second guess was solved: undecided
-                    problem, x, multipliers = again[0], again[1], again[3]
-                    result = replace(result, timed_out=True, status=result.status + "; no time left for the "
-                                     "second start guess")
-                result = replace(result, iterations=iterations)
-            guess = 1
-        if level == "path" and result.timed_out and multipliers is not None:
-            plan.resume = PathResume(guess, x, multipliers, frozenset(problem.watched))
+                                                           start_guess, budget, warm)
         plan.timings[level] = time.perf_counter() - t0
         if level == "path":  # its stages, start guesses and collision re-checks: the level's wall time
             result = replace(result, seconds=plan.timings[level])
@@ -309,6 +290,33 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
             break
     plan.timings["total"] = time.perf_counter() - start
     return plan
+
+
+def _solve_path(world: World, entries: list[SkeletonEntry], names: list[str], settings: Settings,
+                options: SolverOptions, prev, budget, resume: PathResume | None
+                ) -> tuple[Problem, np.ndarray, LevelResult, Multipliers, int]:
+    """The path level from the first start guess (`transfer`: tools as the coarser level `prev`
+    grasped them) and, if that fails, the second (tools held as the grasp holds them at home);
+    `resume` continues an attempt that ran out of time, on its guess and rows. Returns the problem,
+    solution, result and multipliers reported, and the guess whose solve they come from."""
+    guesses = [None] if prev is None else [partial(transfer, *prev), partial(transfer, *prev, held_as_at_home=True)]
+    k = 0 if resume is None else resume.guess
+    resumed = {} if resume is None else {"warm": resume.multipliers, "keep": resume.keep, "x0": resume.x}
+    problem, x, result, multipliers = _solve_level(world, entries, names, "path", settings, options, guesses[k],
+                                                   budget, **resumed)
+    if k + 1 == len(guesses) or result.feasible or result.timed_out or result.hopeless:
+        return problem, x, result, multipliers, k
+    again = _solve_level(world, entries, names, "path", settings, options, guesses[k + 1], budget)
+    iterations = result.iterations + again[2].iterations
+    if again[2].feasible:
+        problem, x, result, multipliers = again
+        result = replace(result, status=result.status + ", from the second start guess")
+        k += 1
+    elif again[2].timed_out:  # the time ran out before the second guess was solved: undecided
+        problem, x, multipliers = again[0], again[1], again[3]
+        result = replace(result, timed_out=True, status=result.status + "; no time left for the second start guess")
+        k += 1
+    return problem, x, replace(result, iterations=iterations), multipliers, k
 
 
 def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], level: str, settings: Settings,

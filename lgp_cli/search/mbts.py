@@ -292,10 +292,10 @@ class Search:
             (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
         if level == "path" and not ok and not undecided:  # a time-out is the candidate's, not its rules'
             self._pattern_failures[_pattern(node)] += 1
+        if level == "path":
+            self._timed_out.pop(node.id, None)  # replaced below if this one ran out of time too
         if node.infeasible:
             return  # ruled out meanwhile by a learned fact
-        if level == "path" and not undecided:
-            self._timed_out.pop(node.id, None)
         if undecided:
             self._attempts[node.id] = self._attempts.get(node.id, 0) + 1  # again, later, longer
             del self.cache[(node.skeleton(), level)]
