@@ -20,6 +20,7 @@ from lgp_cli.logic.walk import follow, parse_decisions
 from lgp_cli.optim.build import Settings
 from lgp_cli.optim.nlp import SolverOptions
 from lgp_cli.optim.solve import optimize_skeleton
+from lgp_cli.optim.threads import one_blas_thread
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = [
@@ -38,6 +39,7 @@ def main() -> None:
     parser.add_argument("--collisions", default="auto")
     args = parser.parse_args()
     keep_freed_memory()
+    one_blas_thread()
     domain = load_domain(ROOT / "domains/tool_use.g")
     print(f"machine: {describe()}")
     print(f"collisions: {args.collisions}, medians over {args.runs} runs\n")

@@ -19,6 +19,7 @@ from lgp_cli.logic.problem import make_problem
 from lgp_cli.logic.walk import follow, parse_decisions
 from lgp_cli.optim.nlp import SolverOptions
 from lgp_cli.optim.solve import optimize_skeleton
+from lgp_cli.optim.threads import one_blas_thread
 
 ROOT = Path(__file__).resolve().parent.parent
 HOOK_L = ("(grasp baxterL stick) (attach stickEnd tipBase baxterL) (push stickTip redBall table1) "
@@ -53,6 +54,7 @@ CASES = [  # (scene under scenes/, domain under domains/, skeleton): the golden 
 
 def main() -> None:
     keep_freed_memory()
+    one_blas_thread()
     print(f"machine: {describe()}\n")
     print("| scene | skeleton | path feasible | pose s | sequence s | path s | first failing level: worst violation |")
     print("|---|---|---|---|---|---|---|")

@@ -169,9 +169,11 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
     from .optim.build import OVERLAP_WEIGHT, Settings
     from .optim.nlp import SolverOptions
     from .optim.solve import level_row, optimize_skeleton
+    from .optim.threads import one_blas_thread
     from .output.write import write_plan
 
     keep_freed_memory()
+    one_blas_thread()
     problem = _load(scene, domain)
     table = {}
     for item in durations:

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import pytest
 
+from lgp_cli.optim.threads import one_blas_thread
+
 ROOT = Path(__file__).resolve().parent.parent
 DOMAINS = ROOT / "domains"
 SCENES = ROOT / "scenes"
@@ -26,6 +28,11 @@ joint (table1 nostick) { from=<T t(0 0 .02) t(-.2 -.7 .02)> type=JT_rigid }
 body redBall { type=ssBox size=[.06 .06 .06 .03] contact logical={ object } }
 joint (table1 redBall) { from=<T t(0 0 .02) t(0 .7 .03)> type=JT_rigid }
 """
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _as_lgp_solve_computes():
+    one_blas_thread()
 
 
 @pytest.fixture
