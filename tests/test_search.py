@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from collections import deque
 from pathlib import Path
 
 from click.testing import CliRunner
@@ -207,6 +208,34 @@ def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_r
     assert not hit_right.infeasible and search.stats.retried == 1
     assert search._earlier(hit_right, levels) is stopped  # the retry resumes it
     assert [search._pop_path() for _ in range(3)] == [(hit_left, levels), (throw, levels), (hit_right, levels)]
+
+
+def test_a_path_bound_waits_while_a_sequence_bound_that_may_rank_cheaper_is_computed():
+    """Two workers, one path candidate and another goal's sequence bound in flight: the free slots take
+    other bounds, not the path; once the sequence bound is in, the path candidate goes."""
+    from dataclasses import replace
+
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
+    search.options = replace(search.options, workers=2)
+
+    class Pending:
+        def done(self) -> bool:
+            return False
+
+    class Pool:
+        def submit(self, *args):
+            return Pending()
+
+    search._path = [(1.0, hit_right)]
+    inflight = deque([(throw, ("pose", "sequence"), Pending())])
+    paths: list = []
+    search._submit(Pool(), inflight, paths)
+    assert not paths and len(inflight) == 4 and all(levels[-1] != "path" for _, levels, _ in inflight)
+    assert search._path == [(1.0, hit_right)]  # still queued
+    search._busy = {throw.id}
+    inflight = deque([(throw, ("pose",), Pending())])
+    search._submit(Pool(), inflight, paths)
+    assert [(node, levels[-1]) for node, levels, _ in paths] == [(hit_right, "path")]
 
 
 def test_a_path_that_ran_out_of_time_comes_back_before_a_pattern_that_keeps_failing_and_before_pose_bounds():

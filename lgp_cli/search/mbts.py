@@ -371,13 +371,17 @@ class Search:
     def _submit(self, pool, inflight: deque, paths: list) -> None:
         """Keep the workers busy: several bounds per worker in flight, path bounds on half of the
         workers at most while other bounds wait (they take longest, and the others keep exploring),
-        on all of them when nothing else is left. Unless `ordered`, a path bound does not hold up the
-        results behind it: it runs in its own slot."""
+        on all of them when nothing else is left. A path bound waits while a sequence bound is being
+        computed: that one may rank cheaper, and takes a second where a path takes several (07's
+        first sequence bound, a hit, came 1.2 s before its push's; the hit's path took the slot for
+        5.8 s and failed). Unless `ordered`, a path bound does not hold up the results behind it:
+        it runs in its own slot."""
         workers = max(self.options.workers, 1)
         ordered = self.options.ordered or pool is None
         while len(inflight) < workers * (TASKS_PER_WORKER if pool else 1):
             running = len(paths) + sum(1 for _, levels, _ in inflight if levels[-1] == "path")
-            task = self._next_task(allow_path=running < max(workers // 2, 1))
+            ranking = any(levels[-1] == "sequence" for _, levels, _ in inflight)
+            task = self._next_task(allow_path=running < max(workers // 2, 1) and not ranking)
             if task is None and running < workers and not inflight:
                 task = self._next_task(allow_path=True)
             if task is None:
