@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -61,8 +62,16 @@ def summary(runs: list[Run]) -> dict:
 
 
 def write_csv(path: str | None, rows: list[dict]) -> None:
-    if path and rows:
-        with open(path, "w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+    """Append the rows, each with the commit measured, to the CSV (`benchmarks/results/` keeps every
+    run); a new file gets the header first."""
+    if not (path and rows):
+        return
+    from machine import commit
+
+    rows = [{**row, "commit": commit()} for row in rows]
+    fresh = not os.path.exists(path) or os.path.getsize(path) == 0
+    with open(path, "a", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        if fresh:
             writer.writeheader()
-            writer.writerows(rows)
+        writer.writerows(rows)
