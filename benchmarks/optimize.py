@@ -11,7 +11,6 @@ from pathlib import Path
 
 from machine import describe
 
-from lgp_cli.kin.memory import keep_freed_memory
 from lgp_cli.kin.world import World
 from lgp_cli.lang.domain import load_domain
 from lgp_cli.lang.scene import load_scene
@@ -19,8 +18,8 @@ from lgp_cli.logic.problem import make_problem
 from lgp_cli.logic.walk import follow, parse_decisions
 from lgp_cli.optim.build import Settings
 from lgp_cli.optim.nlp import SolverOptions
+from lgp_cli.optim.process import prepare_process
 from lgp_cli.optim.solve import optimize_skeleton
-from lgp_cli.optim.threads import one_blas_thread
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = [
@@ -38,8 +37,7 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--collisions", default="auto")
     args = parser.parse_args()
-    keep_freed_memory()
-    one_blas_thread()
+    prepare_process()
     domain = load_domain(ROOT / "domains/tool_use.g")
     print(f"machine: {describe()}")
     print(f"collisions: {args.collisions}, medians over {args.runs} runs\n")

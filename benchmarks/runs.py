@@ -14,6 +14,8 @@ from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
+from machine import commit
+
 ROOT = Path(__file__).resolve().parent.parent
 LGP = [sys.executable, "-m", "lgp_cli.cli"]
 
@@ -63,15 +65,19 @@ def summary(runs: list[Run]) -> dict:
 
 def write_csv(path: str | None, rows: list[dict]) -> None:
     """Append the rows, each with the commit measured, to the CSV (`benchmarks/results/` keeps every
-    run); a new file gets the header first."""
+    run); a new file gets the header first, an existing one must have the same columns."""
     if not (path and rows):
         return
-    from machine import commit
-
     rows = [{**row, "commit": commit()} for row in rows]
+    columns = list(rows[0])
     fresh = not os.path.exists(path) or os.path.getsize(path) == 0
+    if not fresh:
+        with open(path, newline="") as f:
+            header = next(csv.reader(f))
+        if header != columns:
+            raise SystemExit(f"{path}: its columns {header} are not this benchmark's {columns}")
     with open(path, "a", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer = csv.DictWriter(f, fieldnames=columns)
         if fresh:
             writer.writeheader()
         writer.writerows(rows)

@@ -11,15 +11,14 @@ from pathlib import Path
 
 from machine import describe
 
-from lgp_cli.kin.memory import keep_freed_memory
 from lgp_cli.kin.world import World
 from lgp_cli.lang.domain import load_domain
 from lgp_cli.lang.scene import load_scene
 from lgp_cli.logic.problem import make_problem
 from lgp_cli.logic.walk import follow, parse_decisions
 from lgp_cli.optim.nlp import SolverOptions
+from lgp_cli.optim.process import prepare_process
 from lgp_cli.optim.solve import optimize_skeleton
-from lgp_cli.optim.threads import one_blas_thread
 
 ROOT = Path(__file__).resolve().parent.parent
 HOOK_L = ("(grasp baxterL stick) (attach stickEnd tipBase baxterL) (push stickTip redBall table1) "
@@ -53,8 +52,7 @@ CASES = [  # (scene under scenes/, domain under domains/, skeleton): the golden 
 
 
 def main() -> None:
-    keep_freed_memory()
-    one_blas_thread()
+    prepare_process()
     print(f"machine: {describe()}\n")
     print("| scene | skeleton | path feasible | pose s | sequence s | path s | first failing level: worst violation |")
     print("|---|---|---|---|---|---|---|")

@@ -163,17 +163,15 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
     tree.json). Exit status 0 when a feasible plan was found, 3 when not."""
     from pathlib import Path
 
-    from .kin.memory import keep_freed_memory
     from .kin.world import World
     from .logic.walk import StepError, follow, parse_decisions
     from .optim.build import OVERLAP_WEIGHT, Settings
     from .optim.nlp import SolverOptions
+    from .optim.process import prepare_process
     from .optim.solve import level_row, optimize_skeleton
-    from .optim.threads import one_blas_thread
     from .output.write import write_plan
 
-    keep_freed_memory()
-    one_blas_thread()
+    prepare_process()
     problem = _load(scene, domain)
     table = {}
     for item in durations:

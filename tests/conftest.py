@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from lgp_cli.optim.threads import one_blas_thread
+from lgp_cli.optim.process import prepare_process
 
 ROOT = Path(__file__).resolve().parent.parent
 DOMAINS = ROOT / "domains"
@@ -32,7 +32,7 @@ joint (table1 redBall) { from=<T t(0 0 .02) t(0 .7 .03)> type=JT_rigid }
 
 @pytest.fixture(autouse=True, scope="session")
 def _as_lgp_solve_computes():
-    one_blas_thread()
+    prepare_process()
 
 
 @pytest.fixture

@@ -306,14 +306,15 @@ def _solve_path(world: World, entries: list[SkeletonEntry], names: list[str], se
                                                    budget, **resumed)
     if k + 1 == len(guesses) or result.feasible or result.timed_out or result.hopeless:
         return problem, x, result, multipliers, k
-    again = _solve_level(world, entries, names, "path", settings, options, guesses[k + 1], budget)
-    iterations = result.iterations + again[2].iterations
-    if again[2].feasible:
-        problem, x, result, multipliers = again
-        result = replace(result, status=result.status + ", from the second start guess")
+    problem2, x2, result2, multipliers2 = _solve_level(world, entries, names, "path", settings, options,
+                                                       guesses[k + 1], budget)
+    iterations = result.iterations + result2.iterations
+    if result2.feasible:
+        problem, x, multipliers = problem2, x2, multipliers2
+        result = replace(result2, status=result2.status + ", from the second start guess")
         k += 1
-    elif again[2].timed_out:  # the time ran out before the second guess was solved: undecided
-        problem, x, multipliers = again[0], again[1], again[3]
+    elif result2.timed_out:  # the time ran out before the second guess was solved: undecided
+        problem, x, multipliers = problem2, x2, multipliers2
         result = replace(result, timed_out=True, status=result.status + "; no time left for the second start guess")
         k += 1
     return problem, x, replace(result, iterations=iterations), multipliers, k

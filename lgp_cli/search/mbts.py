@@ -445,14 +445,12 @@ _WORKER: dict = {}
 
 
 def _worker_start(scene_path: str, domain_path: str, options: SearchOptions) -> None:
-    from ..kin.memory import keep_freed_memory
     from ..lang.domain import load_domain
     from ..lang.scene import load_scene
     from ..logic.problem import make_problem
-    from ..optim.threads import one_blas_thread
+    from ..optim.process import prepare_process
 
-    keep_freed_memory()
-    one_blas_thread()
+    prepare_process()
     scene = load_scene(scene_path)
     problem = make_problem(scene, load_domain(domain_path))
     _WORKER.update(problem=problem, world=World(scene), scene=scene_path, domain=domain_path, options=options)
