@@ -297,3 +297,21 @@ def test_search_bounds_hold_to_ten_times_the_tolerance_as_lgp_solve_configures_t
         path = search._solver_for(search.root, ("pose", "sequence", "path"))
         assert pose.bound_tolerance == floor and pose.bound_accept == 10 * tolerance
         assert path.tolerance == tolerance
+
+
+def test_symbolic_expansion_pauses_while_bounds_are_computed_and_enough_goals_wait(monkeypatch):
+    """While bounds are in flight and POSE_BACKLOG goals wait for pose bounds, the search process does
+    not expand further (it would take a core from the workers for goals that wait behind these); with
+    nothing in flight it expands, so that the search cannot stall."""
+    from lgp_cli.search import mbts
+
+    monkeypatch.setattr(mbts, "POSE_BACKLOG", 5)
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
+    while len(search._pose) < 5:
+        assert search._expand_some(busy=True)
+    expanded, nodes = search.stats.expanded, search.stats.nodes
+    assert not search._expand_some(busy=True)
+    assert (search.stats.expanded, search.stats.nodes) == (expanded, nodes)
+    assert search._expand_some(busy=False) and search.stats.expanded == expanded + mbts.EXPANSIONS_PER_ROUND

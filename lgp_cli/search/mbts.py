@@ -29,6 +29,9 @@ from .tree import Node
 EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
 TASKS_PER_WORKER = 2  # bounds submitted ahead per worker process
 PREFIX_WORTH = 3  # a failed goal's prefix gets its own pose bound if it has this many undecided goals below
+POSE_BACKLOG = 200  # goal nodes awaiting pose bounds above which symbolic expansion pauses while bounds
+# are being computed: expanding further only adds goals that wait behind these, and the expanding
+# process takes a core from the workers (07: 112 491 nodes made in 11 s, most never bounded)
 
 
 @dataclass(frozen=True)
@@ -203,6 +206,19 @@ class Search:
             elif child.depth < self.options.max_depth:
                 self._expand.append(child)
 
+    def _expand_some(self, busy: bool) -> bool:
+        """Up to EXPANSIONS_PER_ROUND symbolic expansions, breadth first; none while bounds are being
+        computed (`busy`) and POSE_BACKLOG goals already wait for theirs. Returns whether it expanded."""
+        if busy and len(self._pose) >= POSE_BACKLOG:
+            return False
+        expanded = 0
+        while self._expand and expanded < EXPANSIONS_PER_ROUND:
+            node = self._expand.popleft()
+            if not node.infeasible:
+                self._expand_node(node)
+                expanded += 1
+        return expanded > 0
+
     # -- the loop ------------------------------------------------------------------------
     def _next_task(self, allow_path: bool = True) -> tuple[Node, tuple[str, ...]] | None:
         """The next bound to compute: the cheapest sequence candidate (cheap, and its cost ranks the
@@ -334,13 +350,7 @@ class Search:
                 self.stats.seconds = now
                 if now > self.options.time_limit:
                     break
-                worked, expanded = False, 0
-                while self._expand and expanded < EXPANSIONS_PER_ROUND:  # symbolic expansion is cheap
-                    node = self._expand.popleft()
-                    if not node.infeasible:
-                        self._expand_node(node)
-                        worked = True
-                        expanded += 1
+                worked = self._expand_some(busy=bool(inflight or paths))
                 self._submit(pool, inflight, paths)
                 for entry in [e for e in paths if not isinstance(e[2], Plan) and e[2].done()] if pool else []:
                     paths.remove(entry)
