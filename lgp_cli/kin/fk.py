@@ -70,6 +70,10 @@ class Kinematics:
         G = self.links[self.model.link_of[idx], :, :3, :].reshape(K, S * 3, 4)
         return (G @ self.model.offsets[idx]).reshape(K, S, 3, 4)
 
+    def frame_poses(self, idx: np.ndarray) -> np.ndarray:
+        """(K, S, 3, 4): [R | p] of the frames with indices idx (`KinModel.frame_index`), link-major."""
+        return self._poses(idx)
+
     @cached_property
     def _all_poses(self) -> np.ndarray:
         return self._poses(np.arange(len(self.model.frames)))

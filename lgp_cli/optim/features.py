@@ -527,12 +527,12 @@ class ImpulseSign(Term):
 
 # --------------------------------------------------------------------------- collisions
 
-def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.ndarray, ib: np.ndarray
+def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: np.ndarray, ia: np.ndarray, ib: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray]:
     """margin − d (k,) of pairs p at rows r of `kin`, and d(margin − d)/dq (k, n) w.r.t. kin's
-    configuration."""
-    R, P = kin.rotation(frames), kin.position(frames)  # (S_j, K, 3, 3), (S_j, K, 3)
-    Ra, Rb, Pa, Pb = R[r, ia], R[r, ib], P[r, ia], P[r, ib]  # (k, 3, 3), (k, 3)
+    configuration; `frames`: the indices in kin's model of the frames that ia and ib point into."""
+    poses = kin.frame_poses(frames)  # (K, S_j, 3, 4)
+    Ra, Rb, Pa, Pb = poses[ia, r, :, :3], poses[ib, r, :, :3], poses[ia, r, :, 3], poses[ib, r, :, 3]
     sa, sb = term.spheres[p, 0], term.spheres[p, 1]  # (k, 4)
     pa = Pa + np.einsum("kij,kj->ki", Ra, sa[:, :3])
     pb = Pb + np.einsum("kij,kj->ki", Rb, sb[:, :3])
@@ -561,11 +561,11 @@ def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: list, ia: np.nda
         pa[near] = Pa[near] + world[:, 0]
         normal[near] = world[:, 1]
         pb[near] = pa[near] + dist[near, None] * normal[near]
-    idx = kin.model.frame_index(frames)
     J = np.zeros((len(dist), kin.model.n_vars))
     g = np.nonzero(graded)[0]
-    J[g] = kin.point_jacobian_along(idx[ib[g]], r[g], pb[g], normal[g]) \
-        - kin.point_jacobian_along(idx[ia[g]], r[g], pa[g], normal[g])
+    both = kin.point_jacobian_along(np.concatenate((frames[ib[g]], frames[ia[g]])), np.concatenate((r[g], r[g])),
+                                    np.concatenate((pb[g], pa[g])), np.concatenate((normal[g], normal[g])))
+    J[g] = both[:len(g)] - both[len(g):]
     return term.margin - dist, -J  # d distance = n·(J_b(p_b) − J_a(p_a)), through witness points or sphere centres
 
 
@@ -597,7 +597,8 @@ class Collisions(Term):
         return [(pair, int(e - len(s)), int(e)) for pair, s, e in zip(self.pairs, self.pair_slices, ends)]
 
     def _plan(self, pk: PathKinematics) -> list:
-        """Per tree j: (j, rows (k,), pairs (k,), rows in the tree (k,), frames (K,), a and b in frames (k,))."""
+        """Per tree j: (j, rows (k,), pairs (k,), rows in the tree (k,), frame indices (K,), a and b in
+        them (k,))."""
         key = id(pk.layout)
         plan = self._plans.get(key)
         if plan is None:
@@ -612,7 +613,8 @@ class Collisions(Term):
                 at = {f: i for i, f in enumerate(used)}
                 ia = np.array([at[self.pairs[q][0]] for q in p])
                 ib = np.array([at[self.pairs[q][1]] for q in p])
-                plan.append((int(j), rows, p, s[rows] - pk.layout.trees[j].first, used, ia, ib))
+                plan.append((int(j), rows, p, s[rows] - pk.layout.trees[j].first,
+                             pk.layout.trees[j].model.frame_index(used), ia, ib))
             self._plans = {key: plan}
         return plan
 
@@ -660,7 +662,7 @@ class MidpointCollisions(Term):
 
     def _plan(self, pk: PathKinematics) -> list:
         """Per tree j of slice s: (j, rows, pairs, midpoints (k,), their rows in `pk.midpoints(j)` (k,),
-        frames, ia, ib, start columns (M, n_j), end columns (M, n_j), start weights (M,)) with midpoint m
+        frame indices, ia, ib, start columns (M, n_j), end columns (M, n_j), start weights (M,)) with midpoint m
         between start and end columns."""
         key = id(pk.layout)
         plan = self._plans.get(key)
@@ -687,7 +689,8 @@ class MidpointCollisions(Term):
                 ib = np.array([at[self.pairs[q][1]] for q in p])
                 m = np.array([at_mid[s] for s in first[rows]])
                 at_row = np.array([layout.batches[j].mid_row[s] for s in first[rows]])  # in `pk.midpoints(j)`
-                plan.append((int(j), rows, p, m, at_row, used, ia, ib, np.array(ca), np.array(cb), np.array(wa)))
+                plan.append((int(j), rows, p, m, at_row, layout.trees[j].model.frame_index(used), ia, ib, np.array(ca),
+                             np.array(cb), np.array(wa)))
             self._plans = {key: plan}
         return plan
 
