@@ -53,6 +53,7 @@ class Kinematics:
         self.links = links  # (NL+1, S, 4, 4): pose of every link, last = world (identity)
         self.omega = omega  # (M, S, 3): world angular velocity per unit rate of each DoF motion
         self.lin = lin  # (M, S, 3): linear part of each DoF twist, taken at the world origin
+        self._pose_cache: dict[bytes, np.ndarray] = {}  # a frame's position, rotation and Jacobian share its pose
 
     @property
     def slices(self) -> int:
@@ -65,14 +66,19 @@ class Kinematics:
 
     # -- poses -------------------------------------------------------------------------
     def _poses(self, idx: np.ndarray) -> np.ndarray:
-        """(K, S, 3, 4): [R | p] of frames idx."""
-        K, S = len(idx), self.slices
-        G = self.links[self.model.link_of[idx], :, :3, :].reshape(K, S * 3, 4)
-        return (G @ self.model.offsets[idx]).reshape(K, S, 3, 4)
+        """(K, S, 3, 4): [R | p] of frames idx (int64)."""
+        key = idx.tobytes()
+        hit = self._pose_cache.get(key)
+        if hit is None:
+            K, S = len(idx), self.slices
+            G = self.links[self.model.link_of[idx], :, :3, :].reshape(K, S * 3, 4)
+            hit = self._pose_cache[key] = (G @ self.model.offsets[idx]).reshape(K, S, 3, 4)
+            hit.flags.writeable = False  # shared by the calls that follow
+        return hit
 
     def frame_poses(self, idx: np.ndarray) -> np.ndarray:
         """(K, S, 3, 4): [R | p] of the frames with indices idx (`KinModel.frame_index`), link-major."""
-        return self._poses(idx)
+        return self._poses(np.asarray(idx, dtype=np.int64))
 
     @cached_property
     def _all_poses(self) -> np.ndarray:
@@ -121,12 +127,7 @@ class Kinematics:
     # -- Jacobians ---------------------------------------------------------------------
     def _columns(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """For frames idx (K,): per nonzero column, (which frame k, which motion m, which variable)."""
-        L = self.model.link_of[idx]
-        counts = self.model.pair_count[L]
-        k = np.repeat(np.arange(len(idx)), counts)
-        starts = np.repeat(self.model.pair_start[L] - np.cumsum(counts) + counts, counts)
-        pair = starts + np.arange(counts.sum())
-        return k, self.model.pair_motion[pair], self.model.pair_var[pair]
+        return self.model.jacobian_columns(idx)
 
     def _scatter(self, K: int, k: np.ndarray, var: np.ndarray, cols: np.ndarray, single: bool) -> np.ndarray:
         """Dense (S, K, 3, n) from columns cols (C, S, 3) at (k, var)."""
@@ -154,7 +155,7 @@ class Kinematics:
         """(k, n): row i is d (u_i · x_i) / d q at slice s_i, for world points x_i (k, 3) fixed on the
         links of frames idx (k,) and constant directions u_i (k, 3). For many single rows (collision
         distances) without the dense (S, K, 3, n) Jacobians: n·(lin_m + ω_m × x) = n·lin_m + (x × n)·ω_m."""
-        k, m, var = self._columns(np.asarray(idx))
+        k, m, var = self.model.jacobian_columns(np.asarray(idx, dtype=np.int64), remember=False)
         at = np.asarray(s)[k]
         values = np.einsum("ci,ci->c", directions[k], self.lin[m, at]) \
             + np.einsum("ci,ci->c", _cross(points, directions)[k], self.omega[m, at])

@@ -128,6 +128,7 @@ class KinModel:
         self.robot_frames: frozenset[str] = frozenset(robot_frames)
         self.names: tuple[str, ...] = tuple(f.name for f in self.frames)
         self.index: dict[str, int] = {n: i for i, n in enumerate(self.names)}
+        self._jacobian_columns: dict[bytes, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         if len(self.index) != len(self.names):
             raise KinError("frame names must be unique")
         for f in self.frames:
@@ -298,6 +299,25 @@ class KinModel:
         self.pairs_unique = len(set(flat.tolist())) == len(flat)
 
     # -- queries -----------------------------------------------------------------------
+    def jacobian_columns(self, idx: np.ndarray, remember: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For frames idx (K,) (int64): per structurally nonzero Jacobian column, (which frame k, which
+        motion m, which variable). It depends on the tree alone: remembered per idx unless `remember`
+        is False (collision rows ask for ever new sets of frames)."""
+        key = idx.tobytes()
+        hit = self._jacobian_columns.get(key)
+        if hit is None:
+            L = self.link_of[idx]
+            counts = self.pair_count[L]
+            k = np.repeat(np.arange(len(idx)), counts)
+            starts = np.repeat(self.pair_start[L] - np.cumsum(counts) + counts, counts)
+            pair = starts + np.arange(counts.sum())
+            hit = k, self.pair_motion[pair], self.pair_var[pair]
+            for array in hit:
+                array.flags.writeable = False
+            if remember:
+                self._jacobian_columns[key] = hit
+        return hit
+
     def frame_index(self, frames: str | int | Sequence[str | int]) -> np.ndarray:
         """Frame indices (K,) for names or indices; unknown names raise KinError with suggestions."""
         items = [frames] if isinstance(frames, str | int | np.integer) else list(frames)
