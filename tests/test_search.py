@@ -315,3 +315,42 @@ def test_symbolic_expansion_pauses_while_bounds_are_computed_and_enough_goals_wa
     assert not search._expand_some(busy=True)
     assert (search.stats.expanded, search.stats.nodes) == (expanded, nodes)
     assert search._expand_some(busy=False) and search.stats.expanded == expanded + mbts.EXPANSIONS_PER_ROUND
+
+
+def test_a_wreck_counts_twice_against_its_rules_and_a_pattern_that_keeps_running_out_of_time_waits():
+    """A path that is a wreck says more against its rules than one that merely failed: the other hit of
+    the wrecked rules waits behind the ball-hit of rules that failed once. One time-out of a pattern
+    says little (`..._counts_against_itself_and_not_against_its_rules`), a second one counts: an
+    untried hit of those rules then waits behind the throw."""
+    from lgp_cli.optim.result import Plan
+    from lgp_cli.search.mbts import _pattern
+
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
+    node = search.root
+    for decision in ("(grasp baxterR blueBall)", "(hit blueBall stick)", "(place baxterR blueBall bucket)"):
+        search._expand_node(node)
+        node = next(c for c in node.children if c.decision == decision)
+    ball_hit_right = node
+    node = search.root
+    for decision in ("(grasp baxterL blueBall)", "(hit blueBall stick)", "(place baxterL blueBall bucket)"):
+        search._expand_node(node)
+        node = next(c for c in node.children if c.decision == decision)
+    ball_hit_left = node
+    levels = ("pose", "sequence", "path")
+    ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
+    failed = LevelResult("path", False, "constraints remain violated", 9.0, 0.2, 0.0, 100, 5.0, 1e-3)
+    wreck = LevelResult("path", False, "a wreck", 90.0, 20.0, 0.0, 10, 1.0, 1e-3, hopeless=True)
+    for candidate, result in ((ball_hit_right, failed), (hit_right, wreck)):
+        search._apply(candidate, levels, Plan("p05", "tool_use", candidate.skeleton(), (), levels=[ok, result]))
+    search._path = [(1.0, hit_left), (2.0, ball_hit_left), (3.0, throw)]
+    assert [search._pop_path()[0] for _ in range(3)] == [throw, ball_hit_left, hit_left]
+
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
+    late = LevelResult("path", False, "time limit", 9.0, 0.2, 0.0, 100, 5.0, 1e-3, timed_out=True)
+    search._apply(hit_right, levels, Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late]))
+    assert search._pattern_timeouts[_pattern(hit_right)] == 1
+    search._path = [(1.0, hit_left), (3.0, throw)]
+    assert search._pop_path()[0] == hit_left  # one time-out of its rules
+    search._pattern_timeouts[_pattern(hit_left)] += 1  # as if hit_left's own had run out too
+    search._path = [(1.0, hit_left), (3.0, throw)]
+    assert search._pop_path()[0] == throw

@@ -101,6 +101,8 @@ class Search:
         self._seq: list = []
         self._path: list[tuple[float, Node]] = []  # (sequence cost, node): path candidates (`_pop_path`)
         self._pattern_failures: Counter = Counter()  # rules of a skeleton -> its path bounds that failed
+        # (a wreck twice: violated by a unit after the first round, such a chain of blows is far off)
+        self._pattern_timeouts: Counter = Counter()  # rules of a skeleton -> its path bounds that ran out of time
         self._attempts: dict[int, int] = {}  # node id -> path bounds that ran out of time
         self._timed_out: dict[int, Plan] = {}  # node id -> its last path bound, which ran out of time
         self._start = 0.0
@@ -273,17 +275,25 @@ class Search:
         return None
 
     def _pop_path(self) -> tuple[Node, tuple[str, ...]] | None:
-        """The next path candidate: fewest failed path bounds among skeletons of the same rules plus
-        its own time-outs first (a pattern whose paths fail, such as a throw that must hit, waits
-        behind patterns not yet tried; a candidate that ran out of its short first limit comes back,
-        with three times as long, before a pattern that keeps failing gets one more try), then the
-        cheapest sequence bound, then the oldest."""
+        """The next path candidate: least evidence against it first, then the cheapest sequence bound,
+        then the oldest. Evidence: its own time-outs, the failed path bounds among skeletons of the same
+        rules (a wreck counts twice), and their time-outs after the first. So a pattern whose paths
+        fail, such as a throw that must hit, waits behind patterns not yet tried; a candidate that ran
+        out of its short first limit comes back, with three times as long, before a pattern that keeps
+        failing gets one more try; and one time-out says little of the rules (a hit's path that needs
+        longer), but a pattern whose candidates keep running out of time yields the path slot (two-sticks:
+        ten 5 s time-outs of struck sticks sliding into the ball held up its attach)."""
         self._path = [entry for entry in self._path if not entry[1].infeasible]
         free = [entry for entry in self._path if entry[1].id not in self._busy]
         if not free:
             return None
-        best = min(free, key=lambda e: (self._attempts.get(e[1].id, 0) + self._pattern_failures[_pattern(e[1])],
-                                        e[0], e[1].id))
+
+        def evidence(node: Node) -> int:
+            pattern = _pattern(node)
+            return self._attempts.get(node.id, 0) + self._pattern_failures[pattern] \
+                + max(self._pattern_timeouts[pattern] - 1, 0)
+
+        best = min(free, key=lambda e: (evidence(e[1]), e[0], e[1].id))
         self._path.remove(best)
         return best[1], ("pose", "sequence", "path")
 
@@ -306,8 +316,11 @@ class Search:
             self.stats.retried += 1
         else:
             (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
-        if level == "path" and not ok and not undecided:  # a time-out is the candidate's, not its rules'
-            self._pattern_failures[_pattern(node)] += 1
+        if level == "path" and not ok:
+            if undecided:
+                self._pattern_timeouts[_pattern(node)] += 1
+            else:
+                self._pattern_failures[_pattern(node)] += 2 if result.hopeless else 1
         if level == "path":
             self._timed_out.pop(node.id, None)  # replaced below if this one ran out of time too
         if node.infeasible:
