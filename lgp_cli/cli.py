@@ -224,6 +224,7 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
 def _search(problem: Problem, scene: str, domain: str, target, settings, options, max_depth: int,
             time_limit: float, wanted: int, quiet: bool, workers: int, deterministic: bool = False) -> None:
     """`lgp solve` without a skeleton: run the tree search and write what it found."""
+    from .kin.meshes import MeshLibrary
     from .kin.world import World
     from .output.write import write_plan
     from .search.mbts import Search, SearchOptions
@@ -245,11 +246,12 @@ def _search(problem: Problem, scene: str, domain: str, target, settings, options
     try:
         target.mkdir(parents=True, exist_ok=True)
         folders = []
+        meshes = MeshLibrary()  # the solutions' replays share the robot's meshes
         for k, solution in enumerate(result.solutions, start=1):
             folder = f"sol-{k}"
             solution.plan.search = {"found_after": solution.found_after, "node": solution.node.id,
                                     "expanded": result.stats.expanded, "nodes": result.stats.nodes}
-            write_plan(solution.plan, target / folder, problem.scene)
+            write_plan(solution.plan, target / folder, problem.scene, meshes=meshes)
             folders.append(folder)
         write_json(target / "summary.json", summary_document(result, folders))
         write_json(target / "tree.json", tree_document(result))

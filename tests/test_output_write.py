@@ -163,3 +163,24 @@ def test_headless_chromium_shows_the_animation_moving_and_the_current_action(wri
     body = re.search(r"<body[^>]*>", dom).group(0)
     assert 'data-lgp-time="1.000"' in body and 'data-lgp-action="2"' in body
     assert re.search(r'<li class="now">\(throw baxterL blueBall\)', dom)
+
+
+def test_plans_of_one_scene_sharing_a_mesh_library_read_each_mesh_file_once(scene, tmp_path, monkeypatch):
+    """`lgp solve` writes every solution's replay with one MeshLibrary: the robot's mesh files are read
+    for the first replay only, and the replays are as written each on its own (up to meshcat's random
+    object ids, which have a fixed length)."""
+    from lgp_cli.kin import meshes as meshes_module
+
+    read = []
+    real = meshes_module.read_mesh
+    monkeypatch.setattr(meshes_module, "read_mesh", lambda path: read.append(str(path)) or real(path))
+    monkeypatch.chdir(ROOT)
+    plan = synthetic_plan(scene)
+    alone = (write_plan(plan, tmp_path / "alone", scene)[2]).read_text()
+    files = len(set(read))
+    assert files > 0 and len(read) == files  # one replay reads each file once
+    shared = meshes_module.MeshLibrary()
+    first = write_plan(plan, tmp_path / "sol-1", scene, meshes=shared)[2].read_text()
+    second = write_plan(plan, tmp_path / "sol-2", scene, meshes=shared)[2].read_text()
+    assert len(read) == 2 * files  # the first shared replay read them; the second none
+    assert len(first) == len(second) == len(alone)

@@ -215,6 +215,8 @@ def render_replay(replay: ReplayPage) -> str:
     return render_page(replay.page, heading="lgp replay", style=_STYLE, overlay=overlay, script=script)
 
 
-def replay_html(plan: Plan, scene: Scene, budget: MeshBudget = DEFAULT_BUDGET) -> str:
-    """build_replay + render_replay: the text of replay.html."""
-    return render_replay(build_replay(plan, scene, budget=budget))
+def replay_html(plan: Plan, scene: Scene, budget: MeshBudget = DEFAULT_BUDGET,
+                meshes: MeshLibrary | None = None) -> str:
+    """build_replay + render_replay: the text of replay.html (`meshes`: a library shared by several
+    replays of one scene, which then read each mesh file once)."""
+    return render_replay(build_replay(plan, scene, meshes=meshes, budget=budget))

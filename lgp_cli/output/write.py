@@ -13,6 +13,7 @@ import secrets
 import shutil
 from pathlib import Path
 
+from ..kin.meshes import MeshLibrary
 from ..lang.scene import Scene
 from ..optim.result import Plan
 from .meshcat_shapes import DEFAULT_BUDGET, MeshBudget
@@ -23,10 +24,12 @@ from .replay import replay_html
 FILES = ("plan.json", "plan.txt", "replay.html")
 
 
-def write_plan(plan: Plan, outdir: str | Path, scene: Scene, budget: MeshBudget = DEFAULT_BUDGET) -> list[Path]:
+def write_plan(plan: Plan, outdir: str | Path, scene: Scene, budget: MeshBudget = DEFAULT_BUDGET,
+               meshes: MeshLibrary | None = None) -> list[Path]:
     """Write OUTDIR/plan.json, plan.txt and replay.html (`scene`: the loaded scene the plan was
-    optimized in, for the replay). Returns the three paths; raises OutputError (or the renderer's
-    error) with OUTDIR untouched."""
+    optimized in, for the replay; `meshes`: a library shared by the plans of one scene, so that
+    its robot's mesh files are read once, not once per plan). Returns the three paths; raises
+    OutputError (or the renderer's error) with OUTDIR untouched."""
     outdir = Path(outdir)
     target = Path(os.path.abspath(outdir))
     if target.exists() and not target.is_dir():
@@ -40,7 +43,7 @@ def write_plan(plan: Plan, outdir: str | Path, scene: Scene, budget: MeshBudget 
     try:
         (tmp / "plan.json").write_text(dumps_plan(plan_document(plan)), encoding="utf-8")
         (tmp / "plan.txt").write_text(plan_text(plan), encoding="utf-8")
-        (tmp / "replay.html").write_text(replay_html(plan, scene, budget), encoding="utf-8")
+        (tmp / "replay.html").write_text(replay_html(plan, scene, budget, meshes), encoding="utf-8")
         _publish(tmp, target)
     except OSError as exc:
         raise OutputError(f"cannot write the plan to {outdir}: {exc.strerror or exc}") from None
