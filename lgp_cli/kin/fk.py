@@ -66,7 +66,8 @@ class Kinematics:
 
     # -- poses -------------------------------------------------------------------------
     def _poses(self, idx: np.ndarray) -> np.ndarray:
-        """(K, S, 3, 4): [R | p] of frames idx (int64)."""
+        """(K, S, 3, 4): [R | p] of frames idx."""
+        idx = np.asarray(idx, dtype=np.int64)  # one dtype: the cache's keys are the bytes
         key = idx.tobytes()
         hit = self._pose_cache.get(key)
         if hit is None:
@@ -78,7 +79,7 @@ class Kinematics:
 
     def frame_poses(self, idx: np.ndarray) -> np.ndarray:
         """(K, S, 3, 4): [R | p] of the frames with indices idx (`KinModel.frame_index`), link-major."""
-        return self._poses(np.asarray(idx, dtype=np.int64))
+        return self._poses(idx)
 
     @cached_property
     def _all_poses(self) -> np.ndarray:
@@ -155,7 +156,7 @@ class Kinematics:
         """(k, n): row i is d (u_i · x_i) / d q at slice s_i, for world points x_i (k, 3) fixed on the
         links of frames idx (k,) and constant directions u_i (k, 3). For many single rows (collision
         distances) without the dense (S, K, 3, n) Jacobians: n·(lin_m + ω_m × x) = n·lin_m + (x × n)·ω_m."""
-        k, m, var = self.model.jacobian_columns(np.asarray(idx, dtype=np.int64), remember=False)
+        k, m, var = self.model.jacobian_columns(np.asarray(idx), remember=False)
         at = np.asarray(s)[k]
         values = np.einsum("ci,ci->c", directions[k], self.lin[m, at]) \
             + np.einsum("ci,ci->c", _cross(points, directions)[k], self.omega[m, at])

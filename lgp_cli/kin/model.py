@@ -300,9 +300,10 @@ class KinModel:
 
     # -- queries -----------------------------------------------------------------------
     def jacobian_columns(self, idx: np.ndarray, remember: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """For frames idx (K,) (int64): per structurally nonzero Jacobian column, (which frame k, which
-        motion m, which variable). It depends on the tree alone: remembered per idx unless `remember`
-        is False (collision rows ask for ever new sets of frames)."""
+        """For frames idx (K,): per structurally nonzero Jacobian column, (which frame k, which motion m,
+        which variable). It depends on the tree alone: remembered per idx unless `remember` is False
+        (collision rows ask for ever new sets of frames)."""
+        idx = np.asarray(idx, dtype=np.int64)  # one dtype: the cache's keys are the bytes
         key = idx.tobytes()
         hit = self._jacobian_columns.get(key)
         if hit is None:

@@ -100,8 +100,9 @@ class Search:
         self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
         self._path: list[tuple[float, Node]] = []  # (sequence cost, node): path candidates (`_pop_path`)
-        self._pattern_failures: Counter = Counter()  # rules of a skeleton -> its path bounds that failed
-        # (a wreck twice: violated by a unit after the first round, such a chain of blows is far off)
+        # rules of a skeleton -> its path bounds that failed (a wreck twice: still violated by a unit after
+        # the first round, such a chain of blows is far off)
+        self._pattern_failures: Counter = Counter()
         self._pattern_timeouts: Counter = Counter()  # rules of a skeleton -> its path bounds that ran out of time
         self._attempts: dict[int, int] = {}  # node id -> path bounds that ran out of time
         self._timed_out: dict[int, Plan] = {}  # node id -> its last path bound, which ran out of time
