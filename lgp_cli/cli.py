@@ -211,7 +211,7 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
             for violation in result.violations:
                 click.echo(f"    violated: {violation}")
     try:
-        written = write_plan(plan, target, problem.scene)
+        written = write_plan(plan, target, problem.scene, meshes=world.meshes)
     except OSError as exc:
         _fail(LgpError(f"cannot write {target}: {exc.strerror or exc}"))
     click.echo(f"wrote {', '.join(str(p) for p in written)}")
@@ -224,7 +224,6 @@ def solve(scene: str, domain: str, skeleton_text: str | None, max_depth: int, ti
 def _search(problem: Problem, scene: str, domain: str, target, settings, options, max_depth: int,
             time_limit: float, wanted: int, quiet: bool, workers: int, deterministic: bool = False) -> None:
     """`lgp solve` without a skeleton: run the tree search and write what it found."""
-    from .kin.meshes import MeshLibrary
     from .kin.world import World
     from .output.write import write_plan
     from .search.mbts import Search, SearchOptions
@@ -246,12 +245,11 @@ def _search(problem: Problem, scene: str, domain: str, target, settings, options
     try:
         target.mkdir(parents=True, exist_ok=True)
         folders = []
-        meshes = MeshLibrary()  # the solutions' replays share the robot's meshes
         for k, solution in enumerate(result.solutions, start=1):
             folder = f"sol-{k}"
             solution.plan.search = {"found_after": solution.found_after, "node": solution.node.id,
                                     "expanded": result.stats.expanded, "nodes": result.stats.nodes}
-            write_plan(solution.plan, target / folder, problem.scene, meshes=meshes)
+            write_plan(solution.plan, target / folder, problem.scene, meshes=world.meshes)  # read once
             folders.append(folder)
         write_json(target / "summary.json", summary_document(result, folders))
         write_json(target / "tree.json", tree_document(result))

@@ -53,7 +53,7 @@ class Kinematics:
         self.links = links  # (NL+1, S, 4, 4): pose of every link, last = world (identity)
         self.omega = omega  # (M, S, 3): world angular velocity per unit rate of each DoF motion
         self.lin = lin  # (M, S, 3): linear part of each DoF twist, taken at the world origin
-        self._pose_cache: dict[bytes, np.ndarray] = {}  # a frame's position, rotation and Jacobian share its pose
+        self._pose_cache: dict[bytes, np.ndarray] = {}  # `frame_poses`
 
     @property
     def slices(self) -> int:
@@ -65,8 +65,10 @@ class Kinematics:
                           self.lin[:, start:stop])
 
     # -- poses -------------------------------------------------------------------------
-    def _poses(self, idx: np.ndarray) -> np.ndarray:
-        """(K, S, 3, 4): [R | p] of frames idx."""
+    def frame_poses(self, idx: np.ndarray) -> np.ndarray:
+        """(K, S, 3, 4): [R | p] of the frames with indices idx (`KinModel.frame_index`), link-major;
+        computed once per frame set and shared, read-only, by the calls that follow (a frame's
+        position, rotation and Jacobian)."""
         idx = np.asarray(idx, dtype=np.int64)  # one dtype: the cache's keys are the bytes
         key = idx.tobytes()
         hit = self._pose_cache.get(key)
@@ -74,16 +76,12 @@ class Kinematics:
             K, S = len(idx), self.slices
             G = self.links[self.model.link_of[idx], :, :3, :].reshape(K, S * 3, 4)
             hit = self._pose_cache[key] = (G @ self.model.offsets[idx]).reshape(K, S, 3, 4)
-            hit.flags.writeable = False  # shared by the calls that follow
+            hit.flags.writeable = False
         return hit
-
-    def frame_poses(self, idx: np.ndarray) -> np.ndarray:
-        """(K, S, 3, 4): [R | p] of the frames with indices idx (`KinModel.frame_index`), link-major."""
-        return self._poses(idx)
 
     @cached_property
     def _all_poses(self) -> np.ndarray:
-        return self._poses(np.arange(len(self.model.frames)))
+        return self.frame_poses(np.arange(len(self.model.frames)))
 
     @property
     def pos(self) -> np.ndarray:
@@ -112,13 +110,13 @@ class Kinematics:
     def position(self, frames: FrameRef) -> np.ndarray:
         """(S, 3) for one frame, (S, K, 3) for several [m]."""
         idx, single = self._index(frames)
-        out = self._poses(idx)[..., 3]
+        out = self.frame_poses(idx)[..., 3]
         return out[0] if single else out.swapaxes(0, 1)
 
     def rotation(self, frames: FrameRef) -> np.ndarray:
         """(S, 3, 3) for one frame, (S, K, 3, 3) for several."""
         idx, single = self._index(frames)
-        out = self._poses(idx)[..., :3]
+        out = self.frame_poses(idx)[..., :3]
         return out[0] if single else out.swapaxes(0, 1)
 
     def quaternion(self, frames: FrameRef) -> np.ndarray:
@@ -126,10 +124,6 @@ class Kinematics:
         return matrix_to_quat(self.rotation(frames))
 
     # -- Jacobians ---------------------------------------------------------------------
-    def _columns(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """For frames idx (K,): per nonzero column, (which frame k, which motion m, which variable)."""
-        return self.model.jacobian_columns(idx)
-
     def _scatter(self, K: int, k: np.ndarray, var: np.ndarray, cols: np.ndarray, single: bool) -> np.ndarray:
         """Dense (S, K, 3, n) from columns cols (C, S, 3) at (k, var)."""
         out = np.zeros((self.slices, K, 3, self.model.n_vars))
@@ -147,7 +141,7 @@ class Kinematics:
         idx, single = self._index(frames)
         x = np.asarray(points, dtype=float)
         x = x[:, None] if single else x
-        k, m, var = self._columns(idx)
+        k, m, var = self.model.jacobian_columns(idx)
         cols = self.lin[m] + _cross(self.omega[m], x.swapaxes(0, 1)[k])  # (C, S, 3)
         return self._scatter(len(idx), k, var, cols, single)
 
@@ -156,7 +150,7 @@ class Kinematics:
         """(k, n): row i is d (u_i · x_i) / d q at slice s_i, for world points x_i (k, 3) fixed on the
         links of frames idx (k,) and constant directions u_i (k, 3). For many single rows (collision
         distances) without the dense (S, K, 3, n) Jacobians: n·(lin_m + ω_m × x) = n·lin_m + (x × n)·ω_m."""
-        k, m, var = self.model.jacobian_columns(np.asarray(idx), remember=False)
+        k, m, var = self.model.jacobian_columns(idx, remember=False)
         at = np.asarray(s)[k]
         values = np.einsum("ci,ci->c", directions[k], self.lin[m, at]) \
             + np.einsum("ci,ci->c", _cross(points, directions)[k], self.omega[m, at])
@@ -170,14 +164,14 @@ class Kinematics:
     def jacobian_pos(self, frames: FrameRef) -> np.ndarray:
         """Position Jacobians of frame origins: (S, K, 3, n), or (S, 3, n) for one frame."""
         idx, single = self._index(frames)
-        k, m, var = self._columns(idx)
-        cols = self.lin[m] + _cross(self.omega[m], self._poses(idx)[k, :, :, 3])
+        k, m, var = self.model.jacobian_columns(idx)
+        cols = self.lin[m] + _cross(self.omega[m], self.frame_poses(idx)[k, :, :, 3])
         return self._scatter(len(idx), k, var, cols, single)
 
     def jacobian_ang(self, frames: FrameRef) -> np.ndarray:
         """Angular-velocity Jacobians (world ω): (S, K, 3, n), or (S, 3, n) for one frame."""
         idx, single = self._index(frames)
-        k, m, var = self._columns(idx)
+        k, m, var = self.model.jacobian_columns(idx)
         return self._scatter(len(idx), k, var, self.omega[m], single)
 
     def quaternion_jacobian(self, frames: FrameRef) -> np.ndarray:
