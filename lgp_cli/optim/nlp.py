@@ -266,8 +266,13 @@ class SolverOptions:
 # by a unit (1 m, 1 m/s², ...) after its first round is a wreck and ends there, with no further start
 # guess: the feasible paths of `benchmarks/skeletons.py` are below 0.5 by then, while a thrown tool
 # that must slide into a hit starts at 20 and stays there through every round and start guess.
+# A path whose violation stops shrinking (by 30 % a round, once μ >= 10⁴) ends after four such rounds
+# instead of six, leaving its time to the next start guess: on `benchmarks/skeletons.py` the same 12
+# of 14 paths hold, in fewer steps where a first guess stalls (07's push 105 instead of 147, 03's
+# 158 instead of 199, two-sticks' 339 instead of 383) and the same elsewhere; after three, 07's fails.
 KEYFRAME_AULA = {"reversal_damping": 10.0, "damping_cap": 1.0, "stall_rounds": 3}
-PATH_AULA = {"step_tolerance": 3e-3, "hopeless_mu": 100.0}  # the first round's penalty (AulaOptions.mu)
+PATH_AULA = {"step_tolerance": 3e-3, "hopeless_mu": 100.0,  # the first round's penalty (AulaOptions.mu)
+             "stall_rounds": 4}
 
 
 def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
