@@ -203,16 +203,15 @@ def test_a_tool_thrown_through_the_other_hand_is_infeasible_by_the_amount_lgp_ve
     chord cuts through the left gripper, and the search used to report such plans (on 01 and 03) as
     solutions: the optimizer now checks the chord too, and finds the pair and depth that `lgp verify`
     fails on."""
-    import re
-
     out = tmp_path / "throw-away"
     solved = run("solve", SCENES / "tool_use" / "problem-03.g", DOMAINS / "tool_use.g", "--skeleton", THROW_AWAY,
                  "-o", out)
     path = json.loads((out / "plan.json").read_text())["levels"][-1]
     chord = [v for v in path["violations"] if v["feature"].startswith("collision across a switch")]
     assert solved.exit_code != 0 and not path["feasible"] and chord, solved.output
-    checked = run("verify", out / "plan.json")
+    checked = run("verify", out / "plan.json", "--json")
     assert checked.exit_code == 1
-    amount, a, b = re.search(r"collision:\s+(\S+) m\s+FAIL \(([^,]+), ([^;]+);", checked.output).groups()
+    found = {frozenset(v["frames"]): v["amount"] for v in json.loads(checked.output)["violations"]
+             if v["kind"] == "collision" and "between slices" in v["detail"]}
     worst = max(chord, key=lambda v: v["amount"])
-    assert set(worst["frames"]) == {a, b} and worst["amount"] == pytest.approx(float(amount), rel=5e-3)  # 3 digits
+    assert found[frozenset(worst["frames"])] == pytest.approx(worst["amount"], rel=5e-3)  # 3 digits

@@ -688,6 +688,25 @@ def test_a_solve_whose_violation_stays_hopeless_at_a_large_penalty_ends():
     assert ends.hopeless and not goes_on.hopeless and not ends.timed_out
 
 
+def test_a_solve_whose_violation_stops_shrinking_ends_after_stall_rounds_such_rounds():
+    """Rounds whose violation stays above `stall_ratio` of the best so far, once the penalty is
+    `stall_mu`, end the solve after `stall_rounds` of them, before λ and μ move again (the path level
+    allows four, the keyframe levels three): with every round counted (ratio 0, one step a round)
+    the final penalty shows how many rounds ran, the first one (no best yet) and the stalled ones."""
+    from lgp_cli.optim.aula import AulaOptions, solve_aula
+    from lgp_cli.optim.nlp import KEYFRAME_AULA, PATH_AULA
+
+    world, steps = world_and_steps("problem-05.g", THROW)
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "sequence", Settings(collisions="off"))
+    for rounds in (KEYFRAME_AULA["stall_rounds"], PATH_AULA["stall_rounds"]):
+        result = solve_aula(problem.nlp, problem.layout.x0, AulaOptions(stall_mu=AulaOptions.mu, stall_ratio=0.0,
+                                                                        stall_rounds=rounds, inner=1))
+        assert max(result.max_eq, result.max_ineq) > AulaOptions.tolerance and not result.timed_out
+        assert result.iterations == rounds + 1
+        assert result.multipliers.mu == pytest.approx(AulaOptions.mu * AulaOptions.mu_growth ** rounds)
+
+
 def test_a_wrecked_path_ends_after_its_first_round_without_another_start_guess(monkeypatch):
     """A thrown stick that must slide into a hit passes the keyframe levels, and its path is violated by
     20 m/s² of flight after every round and from every start guess: it ends after the first round,
