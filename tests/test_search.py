@@ -154,23 +154,24 @@ def test_a_path_bound_out_of_time_is_undecided_and_tried_again_longer():
     assert solution.plan.levels[-1].feasible and not solution.node.infeasible
 
 
+def _walk(search: Search, *decisions: str) -> Node:
+    """The node the decisions lead to from the root, expanding the nodes on the way."""
+    node = search.root
+    for decision in decisions:
+        search._expand_node(node)
+        node = next(c for c in node.children if c.decision == decision)
+    return node
+
+
 def _p05_hits_and_throw() -> tuple[Search, Node, Node, Node]:
     """A search on problem 05 and three of its goal nodes: the stick's hit with either arm, the throw."""
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
     search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
-
-    def goal(*decisions):
-        node = search.root
-        for decision in decisions:
-            search._expand_node(node)
-            node = next(c for c in node.children if c.decision == decision)
-        return node
-
     land = "(place3 blueBall bucket)"
-    return (search, goal("(grasp baxterR stick)", "(hit stick blueBall)", land),
-            goal("(grasp baxterL stick)", "(hit stick blueBall)", land),
-            goal("(grasp baxterL blueBall)", "(throw baxterL blueBall)", land))
+    return (search, _walk(search, "(grasp baxterR stick)", "(hit stick blueBall)", land),
+            _walk(search, "(grasp baxterL stick)", "(hit stick blueBall)", land),
+            _walk(search, "(grasp baxterL blueBall)", "(throw baxterL blueBall)", land))
 
 
 def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_tried():
@@ -326,16 +327,8 @@ def test_a_wreck_counts_twice_against_its_rules_and_a_pattern_that_keeps_running
     from lgp_cli.search.mbts import _pattern
 
     search, hit_right, hit_left, throw = _p05_hits_and_throw()
-    node = search.root
-    for decision in ("(grasp baxterR blueBall)", "(hit blueBall stick)", "(place baxterR blueBall bucket)"):
-        search._expand_node(node)
-        node = next(c for c in node.children if c.decision == decision)
-    ball_hit_right = node
-    node = search.root
-    for decision in ("(grasp baxterL blueBall)", "(hit blueBall stick)", "(place baxterL blueBall bucket)"):
-        search._expand_node(node)
-        node = next(c for c in node.children if c.decision == decision)
-    ball_hit_left = node
+    ball_hit_right, ball_hit_left = (_walk(search, f"(grasp {arm} blueBall)", "(hit blueBall stick)",
+                                           f"(place {arm} blueBall bucket)") for arm in ("baxterR", "baxterL"))
     levels = ("pose", "sequence", "path")
     ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
     failed = LevelResult("path", False, "constraints remain violated", 9.0, 0.2, 0.0, 100, 5.0, 1e-3)
