@@ -20,7 +20,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--budget", type=float, default=120.0, help="[s] per search")
-    parser.add_argument("--depth", type=int, default=4)
+    parser.add_argument("--depth", type=int, default=6)
     parser.add_argument("--suites", default="creation,obstacles")
     parser.add_argument("--scenes", default=None, help="scene names (default: every scene of the suites)")
     parser.add_argument("--domains", default="tool_creation,tool_use")

@@ -8,7 +8,7 @@
 # tool and any of its pushers can act as the tool's tip.
 # (inHand G X): G grasps X's own piece, not a piece attached to it; on a break that side stays in hand.
 # A new or broken tool is a different tool: attach and break forget what the search learned about
-# pushing, hitting and throwing (block(...) ends learned INFEASIBLE facts at this decision).
+# pushing, hitting, throwing and placing (block(...) ends learned INFEASIBLE facts at this decision).
 
 Include='tool_use.g'
 
@@ -37,6 +37,7 @@ DecisionRule attach {
     block(INFEASIBLE push ANY ANY ANY) block(INFEASIBLE hit ANY ANY) block(INFEASIBLE hitSlide ANY ANY ANY)
     block(INFEASIBLE hitSlideAndSit ANY ANY ANY) block(INFEASIBLE slideAlong ANY ANY ANY ANY)
     block(INFEASIBLE throw ANY ANY)
+    (INFEASIBLE place ANY ANY ANY)! block(INFEASIBLE place ANY ANY ANY)
     geo(touch X Y) geo(overlap X Y) geo(stable X Y) }
 }
 
@@ -51,5 +52,7 @@ DecisionRule break {
     block(INFEASIBLE push ANY ANY ANY) block(INFEASIBLE hit ANY ANY) block(INFEASIBLE hitSlide ANY ANY ANY)
     block(INFEASIBLE hitSlideAndSit ANY ANY ANY) block(INFEASIBLE slideAlong ANY ANY ANY ANY)
     block(INFEASIBLE throw ANY ANY)
+    (INFEASIBLE place ANY ANY ANY)! block(INFEASIBLE place ANY ANY ANY)
+    (INFEASIBLE place3 Y ANY)! block(INFEASIBLE place3 Y ANY)
     geo(dynamic Y) }
 }

@@ -15,6 +15,9 @@ FOL_World { hasWait=false gamma=1. stepCost=1. timeCost=0. }
 ## keywords
 QUIT, WAIT, ANY, INFEASIBLE, Terminate
 
+## decisions that learned (INFEASIBLE ...) facts name before their rules do
+place, place3
+
 ## geometric tag and symbols
 geo
 stable, stableOn, dynamic, dynamicOn, touch, inside, above, impulse, onSurface, touchWhile, overlap
@@ -42,6 +45,7 @@ DecisionRule grasp {
   G, X
   { (gripper G) (object X) (busy G)! (held X)! (INFEASIBLE grasp G X)! }
   { (grasped G X) (busy G) (on X ANY)! (animate X)!
+    (INFEASIBLE place ANY X ANY)! block(INFEASIBLE place ANY X ANY)
     geo(inside G X) geo(stable G X) }
 }
 
@@ -50,13 +54,14 @@ DecisionRule handover {
   G, X, H
   { (gripper G) (grasped G X) (gripper H) (busy H)! (INFEASIBLE handover G X H)! }
   { (grasped G X)! (busy G)! (grasped H X) (busy H) (holds ANY ANY)! (held ANY)!
+    (INFEASIBLE place ANY X ANY)! block(INFEASIBLE place ANY X ANY)
     geo(inside H X) geo(stable H X) }
 }
 
 ## place: gripper G puts X down on support T
 DecisionRule place {
   G, X, T
-  { (gripper G) (grasped G X) (table T) (held T)! }
+  { (gripper G) (grasped G X) (table T) (held T)! (INFEASIBLE place G X T)! }
   { (grasped G X)! (busy G)! (holds ANY ANY)! (held ANY)! (on X T)
     (INFEASIBLE grasp ANY X)! block(INFEASIBLE grasp ANY X)
     geo(above X T) geo(stableOn T X) }
@@ -65,7 +70,7 @@ DecisionRule place {
 ## place3: a freely moving X comes to rest on support T (landing after a throw or hit)
 DecisionRule place3 {
   X, T
-  { (animate X) (object X) (held X)! (table T) (held T)! }
+  { (animate X) (object X) (held X)! (table T) (held T)! (INFEASIBLE place3 X T)! }
   { (animate X)! (on X ANY)! (on X T)
     (INFEASIBLE grasp ANY X)! block(INFEASIBLE grasp ANY X)
     geo(above X T) geo(stableOn T X) }
@@ -77,6 +82,7 @@ DecisionRule throw {
   { (gripper G) (grasped G X) (object X) }
   { (grasped G X)! (busy G)! (holds ANY ANY)! (held ANY)! (animate X)
     (INFEASIBLE grasp ANY X)! block(INFEASIBLE grasp ANY X)
+    (INFEASIBLE place3 X ANY)! block(INFEASIBLE place3 X ANY)
     geo(dynamic X) }
 }
 
@@ -86,6 +92,7 @@ DecisionRule hit {
   { (held B) (object B) (object X) (held X)! (partOf B X)! (partOf X B)! }
   { (animate X) (on X ANY)!
     (INFEASIBLE grasp ANY X)! block(INFEASIBLE grasp ANY X)
+    (INFEASIBLE place3 X ANY)! block(INFEASIBLE place3 X ANY)
     geo(touch B X) geo(impulse B X) geo(dynamic X) }
 }
 
@@ -95,6 +102,7 @@ DecisionRule hitSlide {
   { (held B) (object B) (object X) (table T) (on X T) (held X)! (partOf B X)! (partOf X B)! }
   { (animate X) (on X ANY)!
     (INFEASIBLE grasp ANY X)! block(INFEASIBLE grasp ANY X)
+    (INFEASIBLE place3 X ANY)! block(INFEASIBLE place3 X ANY)
     geo(touch B X) geo(impulse B X) geo(dynamicOn T X) }
 }
 
@@ -104,6 +112,7 @@ DecisionRule hitSlideAndSit {
   { (animate B) (object B) (held B)! (object X) (table T) (on X T) (held X)! (partOf B X)! (partOf X B)! }
   { (animate X) (on X ANY)!
     (INFEASIBLE grasp ANY X)! block(INFEASIBLE grasp ANY X)
+    (INFEASIBLE place3 X ANY)! (INFEASIBLE place3 B ANY)! block(INFEASIBLE place3 X ANY) block(INFEASIBLE place3 B ANY)
     geo(touch B X) geo(impulse B X) geo(dynamicOn T X) geo(dynamicOn T B)=1 }
 }
 
@@ -121,6 +130,7 @@ DecisionRule graspSlide {
   { (gripper G) (object X) (table T) (on X T) (busy G)! (held X)! (INFEASIBLE graspSlide G X T)! }
   { (grasped G X) (busy G) (on X ANY)!
     (INFEASIBLE grasp ANY X)! block(INFEASIBLE grasp ANY X)
+    (INFEASIBLE place ANY X ANY)! block(INFEASIBLE place ANY X ANY)
     geo(inside G X) geo(stable G X) geo(onSurface T X) }
 }
 

@@ -124,7 +124,7 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
 @click.option("--skeleton", "-s", "skeleton_text", default=None, metavar="ACTIONS",
               help='Optimize these actions, e.g. "(grasp baxterR stick) (push stickTip redBall table1)"; '
                    "without it, search for skeletons.")
-@click.option("--max-depth", type=click.IntRange(1, 8), default=4, show_default=True,
+@click.option("--max-depth", type=click.IntRange(1, 8), default=6, show_default=True,
               help="Search: longest skeleton, in actions.")
 @click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=300.0, show_default=True,
               help="Search: stop after this many seconds.")

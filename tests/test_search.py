@@ -62,27 +62,73 @@ def test_an_infeasible_decision_is_learned_and_pruned_elsewhere():
 
 
 def test_a_failure_of_a_rule_that_reads_no_learned_facts_stays_in_its_subtree():
-    """place3 has no (INFEASIBLE place3 ...)! precondition and no block marker: its failure after a
-    hit must not rule out the place3 after a throw."""
-    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    """tool_use.g's push has no (INFEASIBLE push ...)! precondition and no block marker: its failure
+    must not rule out the same push after the stick changed hands."""
+    scene = load_scene(SCENES / "tool_use" / "problem-01.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
-    assert problem.logic.learns("grasp") and not problem.logic.learns("place3")
     creation = make_problem(scene, load_domain(DOMAINS / "tool_creation.g")).logic
     assert creation.learns("push") and not problem.logic.learns("push")  # attach and break end it
-    search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
-
-    def child(node, decision):
-        search._expand_node(node)
-        return next(c for c in node.children if c.decision == decision)
-
-    hit = child(child(search.root, "(grasp baxterR stick)"), "(hit stick blueBall)")
-    land_after_hit = child(hit, "(place3 blueBall bucket)")
-    throw = child(child(search.root, "(grasp baxterL blueBall)"), "(throw baxterL blueBall)")
-    land_after_throw = child(throw, "(place3 blueBall bucket)")
-    failed = LevelResult("pose", False, "constraints remain violated", 0.0, 0.1, 0.0, 10, 0.1, 1e-3)
-    search._label_infeasible(land_after_hit, failed)
-    assert land_after_hit.infeasible and not land_after_throw.infeasible
+    search = Search(problem.logic, problem.start, World(scene), "p01", "tool_use", SearchOptions(max_depth=3))
+    push = "(push stickTip redBall table1)"
+    failed_push = _walk(search, "(grasp baxterR stick)", push)
+    other_push = _walk(search, "(grasp baxterR stick)", "(handover baxterR stick baxterL)", push)
+    search._label_infeasible(failed_push, _failed("pose"))
+    assert failed_push.infeasible and not other_push.infeasible
     assert search.stats.learned == 0
+
+
+def test_a_landing_that_fails_is_ruled_out_below_the_same_blow_but_not_after_another_launch():
+    """place3 learns: its pose failure after the stick's blow holds while the ball flies from that blow
+    (whatever the stick does meanwhile), and a throw, which launches the ball anew, ends it."""
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    assert problem.logic.learns("place3") and problem.logic.learns("place")
+    search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=4))
+    land = "(place3 blueBall bucket)"
+    blow = ("(grasp baxterR stick)", "(hit stick blueBall)")
+    land_after_hit = _walk(search, *blow, land)
+    land_after_handover = _walk(search, *blow, "(handover baxterR stick baxterL)")
+    land_after_throw = _walk(search, "(grasp baxterL blueBall)", "(throw baxterL blueBall)", land)
+    search._label_infeasible(land_after_hit, _failed("pose"))
+    assert search.stats.learned == 1 and not land_after_throw.infeasible
+    search._expand_node(land_after_handover)
+    assert land not in {c.decision for c in land_after_handover.children}
+    assert "(place baxterL stick table1)" in {c.decision for c in land_after_handover.children}
+
+
+def _failed(level: str, *violations) -> LevelResult:
+    return LevelResult(level, False, "constraints remain violated", 0.0, 0.1, 0.0, 10, 0.1, 1e-3,
+                       violations=tuple(violations))
+
+
+def _failed_path(node: Node, *violations):
+    """A plan of node's skeleton whose sequence level holds and whose path level failed."""
+    from lgp_cli.optim.result import Plan
+
+    ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
+    return Plan("p05", "tool_use", node.skeleton(), (), levels=[ok, _failed("path", *violations)])
+
+
+def test_a_failed_path_counts_against_skeletons_that_do_the_same_to_the_object_its_worst_violation_names():
+    """A ball struck straight at the bucket failed with the ball's flight worst: the same blow and
+    landing after the stick changed hands in between waits behind the throw; a failure that names
+    only the stick says nothing of the other skeletons' ball."""
+    from lgp_cli.optim.result import Violation
+
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=4))
+    blow, land = ("(grasp baxterR stick)", "(hit stick blueBall)"), "(place3 blueBall bucket)"
+    struck = _walk(search, *blow, land)
+    struck_then_handed = _walk(search, *blow, "(handover baxterR stick baxterL)", land)
+    throw = _walk(search, "(grasp baxterL blueBall)", "(throw baxterL blueBall)", land)
+    levels = ("pose", "sequence", "path")
+    search._path = [(1.0, struck_then_handed), (2.0, throw)]
+    search._apply(struck, levels, _failed_path(struck, Violation("no jump", ("stick",), 9, 0.1)))
+    assert search._pop_path() == (struck_then_handed, levels)
+    search._path = [(1.0, struck_then_handed), (2.0, throw)]
+    search._apply(struck, levels, _failed_path(struck, Violation("no jump", ("blueBall",), 9, 0.1)))
+    assert search._pop_path() == (throw, levels)
 
 
 def _golden_search(tmp_path: Path, problem: str, accepted: set[tuple[str, ...]]) -> None:
@@ -239,29 +285,36 @@ def test_a_path_bound_waits_while_a_sequence_bound_that_may_rank_cheaper_is_comp
     assert [(node, levels[-1]) for node, levels, _ in paths] == [(hit_right, "path")]
 
 
-def test_a_path_that_ran_out_of_time_comes_back_before_a_pattern_that_keeps_failing_and_before_pose_bounds():
-    """The throw's path ran out of its short first limit once; the hits' rules have failed three times:
-    the throw gets its longer try first, and path candidates come before pose bounds of goals."""
-    from lgp_cli.search.mbts import _pattern
+def test_path_candidates_with_evidence_against_them_wait_for_pose_bounds_the_more_the_more_evidence():
+    """The throw's path ran out of its short first limit once; the hits' rules have failed three times.
+    The throw comes first of the two, after PATIENCE pose bounds; the hit after nine times as many
+    since the throw's ended, or when no pose bound is left."""
+    from lgp_cli.search.mbts import PATIENCE, _pattern
 
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
     search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
     for _ in range(3):
-        for node in list(search._expand):
+        queued, search._expand = search._expand, []
+        for *_, node in queued:
             if node.depth < 3:
                 search._expand_node(node)
-            search._expand.remove(node)
     goals = {n.skeleton(): n for n in search._pose}
     throw = goals[("(grasp baxterL blueBall)", "(throw baxterL blueBall)", "(place3 blueBall bucket)")]
     hit = goals[("(grasp baxterL stick)", "(hit stick blueBall)", "(place3 blueBall bucket)")]
     search._path = [(3.0, throw), (1.0, hit)]
     search._attempts[throw.id] = 1
-    search._pattern_failures[_pattern(hit)] = 3
+    search._failures[_pattern(hit)] = 3
     levels = ("pose", "sequence", "path")
-    assert search._next_task() == (throw, levels)
-    assert search._next_task() == (hit, levels)
     assert search._next_task()[1] == ("pose",)
+    search._poses_since_path = PATIENCE
+    assert search._next_task() == (throw, levels)
+    search._apply(throw, levels, _failed_path(throw))  # the count starts anew
+    assert search._poses_since_path == 0
+    search._poses_since_path = 9 * PATIENCE - 1
+    assert search._next_task()[1] == ("pose",)
+    search._pose.clear()
+    assert search._next_task() == (hit, levels)
 
 
 def test_an_ordered_search_with_two_workers_applies_the_same_bounds_in_the_same_order():
@@ -298,6 +351,33 @@ def test_search_bounds_hold_to_ten_times_the_tolerance_as_lgp_solve_configures_t
         path = search._solver_for(search.root, ("pose", "sequence", "path"))
         assert pose.bound_tolerance == floor and pose.bound_accept == 10 * tolerance
         assert path.tolerance == tolerance
+
+
+def test_a_skeleton_that_returns_to_a_logic_state_it_met_ranks_two_steps_deeper():
+    """On 06, placing the box where it lay (or handing it back) returns to a logic state met before on
+    the path: such goals wait for their pose bounds behind the loop-free goals one action longer, and
+    symbolic expansion takes the nodes in the same order."""
+    scene = load_scene(SCENES / "tool_use" / "problem-06.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p06", "tool_use", SearchOptions(max_depth=5))
+    order = []
+    while search._expand:
+        order.append(search.rank(search._expand[0][-1]))
+        search._expand_some(busy=False)
+    assert order == sorted(order)
+
+    def expanded(*decisions: str) -> Node:
+        return next(n for n in search.root.subtree() if n.skeleton() == decisions)
+
+    placed_back = expanded("(grasp baxterR box)", "(place baxterR box table1)")
+    handed_back = expanded("(grasp baxterR box)", "(handover baxterR box baxterL)", "(handover baxterL box baxterR)")
+    handed_on = expanded("(grasp baxterR box)", "(handover baxterR box baxterL)")
+    assert (placed_back.revisits, handed_back.revisits, handed_on.revisits) == (1, 1, 0)
+    goals = search._pose
+    assert [search.rank(g) for g in goals] == sorted(search.rank(g) for g in goals)
+    loopy_four = [i for i, g in enumerate(goals) if g.depth == 4 and g.revisits]
+    straight_five = [i for i, g in enumerate(goals) if g.depth == 5 and not g.revisits]
+    assert loopy_four and straight_five and max(straight_five) < min(loopy_four)
 
 
 def test_symbolic_expansion_pauses_while_bounds_are_computed_and_enough_goals_wait(monkeypatch):
@@ -341,9 +421,9 @@ def test_a_wreck_counts_twice_against_its_rules_and_a_pattern_that_keeps_running
     search, hit_right, hit_left, throw = _p05_hits_and_throw()
     late = LevelResult("path", False, "time limit", 9.0, 0.2, 0.0, 100, 5.0, 1e-3, timed_out=True)
     search._apply(hit_right, levels, Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late]))
-    assert search._pattern_timeouts[_pattern(hit_right)] == 1
+    assert search._timeouts[_pattern(hit_right)] == 1
     search._path = [(1.0, hit_left), (3.0, throw)]
     assert search._pop_path()[0] == hit_left  # one time-out of its rules
-    search._pattern_timeouts[_pattern(hit_left)] += 1  # as if hit_left's own had run out too
+    search._timeouts[_pattern(hit_left)] += 1  # as if hit_left's own had run out too
     search._path = [(1.0, hit_left), (3.0, throw)]
     assert search._pop_path()[0] == throw

@@ -34,13 +34,14 @@ class Decision:
 class State:
     """An immutable fact set; `values` holds the non-boolean values of valued facts."""
 
-    __slots__ = ("facts", "values", "_index", "_hash")
+    __slots__ = ("facts", "values", "_index", "_hash", "_untagged")
 
     def __init__(self, facts: frozenset[Atom], values: dict[Atom, float | str] | None = None) -> None:
         self.facts = facts
         self.values = values or {}
         self._index: dict | None = None
         self._hash: int | None = None
+        self._untagged: frozenset[Atom] | None = None
 
     def index(self) -> dict:
         """Atoms grouped by (tag, first term, length) and by (tag, length)."""
@@ -49,7 +50,9 @@ class State:
         return self._index
 
     def untagged(self) -> frozenset[Atom]:
-        return frozenset(a for a in self.facts if a[0] == NO_TAG)
+        if self._untagged is None:
+            self._untagged = frozenset(a for a in self.facts if a[0] == NO_TAG)
+        return self._untagged
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, State) and self.facts == other.facts and self.values == other.values

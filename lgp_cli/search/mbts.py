@@ -11,6 +11,7 @@ search deterministic for a given worker count (as long as no bound reaches its t
 
 from __future__ import annotations
 
+import bisect
 import heapq
 import itertools
 import time
@@ -29,6 +30,10 @@ from .tree import Node
 EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
 TASKS_PER_WORKER = 2  # bounds submitted ahead per worker process
 PREFIX_WORTH = 3  # a failed goal's prefix gets its own pose bound if it has this many undecided goals below
+PATIENCE = 4  # pose bounds a suspect path candidate waits for, per unit of evidence against it (`_pop_path`)
+LOOP_RANK = 2  # a step back to a logic state met before on the path ranks its node this much deeper: such
+# a skeleton does symbolically what a shorter one does (place the box, grasp it again), and on 06 two
+# of three six-action goals have one
 POSE_BACKLOG = 200  # goal nodes awaiting pose bounds above which symbolic expansion pauses while bounds
 # are being computed: expanding further only adds goals that wait behind these, and the expanding
 # process takes a core from the workers (07: 112 491 nodes made in 11 s, most never bounded)
@@ -36,7 +41,7 @@ POSE_BACKLOG = 200  # goal nodes awaiting pose bounds above which symbolic expan
 
 @dataclass(frozen=True)
 class SearchOptions:
-    max_depth: int = 4
+    max_depth: int = 6
     time_limit: float = 60.0  # [s] wall time of the whole search
     solutions: int = 1  # stop after this many path-feasible plans
     settings: Settings = field(default_factory=Settings)
@@ -94,18 +99,21 @@ class Search:
         self.cache: dict[tuple[tuple[str, ...], str], Plan] = {}
         self.learned: list[tuple[Node, tuple[str, ...]]] = []  # (branch node, INFEASIBLE fact terms)
         self.solutions: list[Solution] = []
-        self._expand: deque[Node] = deque([self.root])
-        self._pose: deque[Node] = deque()  # goal nodes whose skeleton awaits its pose bounds
+        self._expand: list[tuple[int, int, Node]] = [(0, 0, self.root)]  # heap by (rank, creation)
+        self._pose: list[Node] = []  # goal nodes whose skeleton awaits its pose bounds, by (rank, creation)
         self._goal_failed: dict[int, LevelResult] = {}  # goal id -> its own failed pose bound
         self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
         self._path: list[tuple[float, Node]] = []  # (sequence cost, node): path candidates (`_pop_path`)
-        # rules of a skeleton -> its path bounds that failed (a wreck twice: still violated by a unit after
-        # the first round, such a chain of blows is far off)
-        self._pattern_failures: Counter = Counter()
-        self._pattern_timeouts: Counter = Counter()  # rules of a skeleton -> its path bounds that ran out of time
+        # Path bounds that failed (a wreck twice: still violated by a unit after the first round, such a
+        # chain of blows is far off) and that ran out of time, per kind of skeleton: its rules (`_pattern`),
+        # and an object with the decisions on it, for the objects the worst violation names (`_chains`:
+        # on 06 a ball struck straight at the bucket fails whatever the box does between blow and landing)
+        self._failures: Counter = Counter()
+        self._timeouts: Counter = Counter()
         self._attempts: dict[int, int] = {}  # node id -> path bounds that ran out of time
         self._timed_out: dict[int, Plan] = {}  # node id -> its last path bound, which ran out of time
+        self._poses_since_path = 0  # pose bounds applied since the last path bound ended (`_pop_path`)
         self._start = 0.0
 
     # -- bounds --------------------------------------------------------------------------
@@ -196,27 +204,35 @@ class Search:
         node.expanded = True
         self.stats.expanded += 1
         state = node.state
-        ancestors = {id(n) for n in node.path()} | {id(self.root)}
+        path = node.path()
+        ancestors = {id(n) for n in path} | {id(self.root)}
+        visited = {n.state.untagged() for n in (self.root, *path)}
         extra = [self.logic.atom(f) for b, f in self.learned if id(b) in ancestors and self._still_holds(b, node, f)]
         if extra:
             state = self.logic.with_facts(state, extra)
         for succ in self.logic.successors(state):
-            child = Node(next(self.counter), node, succ, succ.state, node.depth + 1)
+            child = Node(next(self.counter), node, succ, succ.state, node.depth + 1,
+                         node.revisits + (not succ.quit and succ.state.untagged() in visited))
             node.children.append(child)
             self.stats.nodes += 1
             if child.terminal:
-                self._pose.append(child)
+                bisect.insort(self._pose, child, key=self.rank)
             elif child.depth < self.options.max_depth:
-                self._expand.append(child)
+                heapq.heappush(self._expand, (*self.rank(child), child))
+
+    @staticmethod
+    def rank(node: Node) -> tuple[int, int]:
+        """Breadth first, a loop counting LOOP_RANK steps deeper; then creation order."""
+        return node.depth + LOOP_RANK * node.revisits, node.id
 
     def _expand_some(self, busy: bool) -> bool:
-        """Up to EXPANSIONS_PER_ROUND symbolic expansions, breadth first; none while bounds are being
+        """Up to EXPANSIONS_PER_ROUND symbolic expansions by `rank`; none while bounds are being
         computed (`busy`) and POSE_BACKLOG goals already wait for theirs. Returns whether it expanded."""
         if busy and len(self._pose) >= POSE_BACKLOG:
             return False
         expanded = 0
         while self._expand and expanded < EXPANSIONS_PER_ROUND:
-            node = self._expand.popleft()
+            node = heapq.heappop(self._expand)[-1]
             if not node.infeasible:
                 self._expand_node(node)
                 expanded += 1
@@ -225,12 +241,18 @@ class Search:
     # -- the loop ------------------------------------------------------------------------
     def _next_task(self, allow_path: bool = True) -> tuple[Node, tuple[str, ...]] | None:
         """The next bound to compute: the cheapest sequence candidate (cheap, and its cost ranks the
-        path candidates), then the best path candidate (`_pop_path`), then pose bounds of goal
-        skeletons (`_pose_target`). Nodes already being computed wait. Path bounds only when
-        `allow_path` (they take longest: half the workers at most, so the others keep exploring)."""
-        task = self._pop(self._seq, ("pose", "sequence")) or (self._pop_path() if allow_path else None)
-        if task is not None:
-            return task
+        path candidates), then the best path candidate (`_pop_path`) unless the evidence against it
+        says it should wait for pose bounds (`PATIENCE`), then pose bounds of goal skeletons
+        (`_pose_target`), then path candidates that were waiting. Nodes already being computed wait.
+        Path bounds only when `allow_path` (they take longest: half the workers at most, so the others
+        keep exploring)."""
+        task = self._pop(self._seq, ("pose", "sequence"))
+        if task is None and allow_path:
+            task = self._pop_path(patient=True)
+        return task or self._next_pose() or (self._pop_path() if allow_path else None)
+
+    def _next_pose(self) -> tuple[Node, tuple[str, ...]] | None:
+        """The next pose bound of the goal queue; goals decided meanwhile leave it."""
         for node in list(self._pose):
             if node.infeasible or ("pose" in node.results and node.id not in self._goal_failed):
                 self._pose.remove(node)
@@ -275,7 +297,7 @@ class Search:
                 heapq.heappush(queue, entry)
         return None
 
-    def _pop_path(self) -> tuple[Node, tuple[str, ...]] | None:
+    def _pop_path(self, patient: bool = False) -> tuple[Node, tuple[str, ...]] | None:
         """The next path candidate: least evidence against it first, then the cheapest sequence bound,
         then the oldest. Evidence: its own time-outs, the failed path bounds among skeletons of the same
         rules (a wreck counts twice), and their time-outs after the first. So a pattern whose paths
@@ -283,18 +305,23 @@ class Search:
         out of its short first limit comes back, with three times as long, before a pattern that keeps
         failing gets one more try; and one time-out says little of the rules (a hit's path that needs
         longer), but a pattern whose candidates keep running out of time yields the path slot (two-sticks:
-        ten 5 s time-outs of struck sticks sliding into the ball held up its attach)."""
+        ten 5 s time-outs of struck sticks sliding into the ball held up its attach).
+
+        `patient`: the best waits while fewer than PATIENCE times its evidence squared pose bounds were
+        applied since the last path bound ended (06: a ball struck straight at the bucket, tried
+        with every box move between blow and landing, held one of two workers for 70 of 110 s)."""
         self._path = [entry for entry in self._path if not entry[1].infeasible]
         free = [entry for entry in self._path if entry[1].id not in self._busy]
         if not free:
             return None
 
         def evidence(node: Node) -> int:
-            pattern = _pattern(node)
-            return self._attempts.get(node.id, 0) + self._pattern_failures[pattern] \
-                + max(self._pattern_timeouts[pattern] - 1, 0)
+            return self._attempts.get(node.id, 0) + max(self._failures[kind] + max(self._timeouts[kind] - 1, 0)
+                                                        for kind in (_pattern(node), *_chains(node)))
 
         best = min(free, key=lambda e: (evidence(e[1]), e[0], e[1].id))
+        if patient and self._poses_since_path < PATIENCE * evidence(best[1]) ** 2:
+            return None
         self._path.remove(best)
         return best[1], ("pose", "sequence", "path")
 
@@ -313,15 +340,18 @@ class Search:
         undecided = (not ok and result.level == "path" and result.timed_out
                      and self._solver_for(node, levels).max_seconds < self.options.solver.max_seconds)
         self.stats.computed[level] += 1
+        self._poses_since_path = 0 if level == "path" else self._poses_since_path + (level == "pose")
         if undecided:
             self.stats.retried += 1
         else:
             (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
         if level == "path" and not ok:
-            if undecided:
-                self._pattern_timeouts[_pattern(node)] += 1
-            else:
-                self._pattern_failures[_pattern(node)] += 2 if result.hopeless else 1
+            blamed = set(result.violations[0].frames) if result.violations else set()
+            for kind in (_pattern(node), *(c for c in _chains(node) if c[0] in blamed)):
+                if undecided:
+                    self._timeouts[kind] += 1
+                else:
+                    self._failures[kind] += 2 if result.hopeless else 1
         if level == "path":
             self._timed_out.pop(node.id, None)  # replaced below if this one ran out of time too
         if node.infeasible:
@@ -440,6 +470,13 @@ def _reason(result: LevelResult) -> str:
 def _pattern(node: Node) -> tuple[str, ...]:
     """The rules of node's skeleton, without their arguments."""
     return tuple(n.step.decision.rule for n in node.path())
+
+
+def _chains(node: Node) -> list[tuple[str, tuple[str, ...]]]:
+    """Per object named in node's skeleton: (object, the decisions that name it, in order)."""
+    decisions = [n.step.decision for n in node.path()]
+    names = dict.fromkeys(a for d in decisions for a in d.args)
+    return [(name, tuple(str(d) for d in decisions if name in d.args)) for name in names]
 
 
 def _open_goals(node: Node, enough: int) -> int:

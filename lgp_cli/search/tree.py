@@ -15,6 +15,7 @@ class Node:
     step: Successor | None  # the decision that led here (None at the root)
     state: State
     depth: int
+    revisits: int = 0  # steps on the path back to a logic state met before on it (a loop: `Search.rank`)
     children: list[Node] = field(default_factory=list)
     expanded: bool = False
     infeasible: bool = False
