@@ -87,3 +87,46 @@ def test_a_touch_by_the_hand_itself_is_not_bounded():
     inside = next(e for e in grasp.entries if e.symbol == "inside")
     grasp.entries = [replace(inside, symbol="touch")]
     assert out_of_reach(world, grasp) == []
+
+
+def problem_06(skeleton: str, level: str = "pose"):
+    scene = load_scene(SCENES / "tool_use" / "problem-06.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    steps = follow(problem.logic, problem.start, parse_decisions(skeleton))
+    world = World(scene)
+    return world, steps, build_problem(world, build_skeleton([s.geometry for s in steps]),
+                                       [s.decision.rule for s in steps], level, Settings())
+
+
+def test_a_held_object_cannot_be_put_down_over_a_support_beyond_reach_but_over_one_within():
+    """06's bucket lies beyond either arm's reach: the box put on it is ruled out at the place keyframe
+    (where the hand still holds it), the box put back on the table is not, nor is the ball's landing
+    after a throw (nothing holds it)."""
+    world, _, far_place = problem_06("(grasp baxterR box) (place baxterR box bucket)")
+    (far,) = out_of_reach(world, far_place)
+    assert far.feature == "out of reach (above)" and far.frames == ("box", "bucket") and far.slice == 1
+    assert 0.1 < far.amount < 0.3
+    world, _, near_place = problem_06("(grasp baxterR box) (place baxterR box table1)")
+    assert out_of_reach(world, near_place) == []
+    world, _, landing = problem_06("(grasp baxterR box) (handover baxterR box baxterL) (hitSlide box blueBall table1) "
+                                   "(grasp baxterR blueBall) (throw baxterR blueBall) (place3 blueBall bucket)")
+    assert out_of_reach(world, landing) == []
+
+
+def test_the_column_bound_holds_for_random_arm_configurations():
+    """No configuration within the joint limits brings the gripper closer, across, to the column over
+    the bucket than the circle-to-column bound less the arm's length says (and it is tight to 10 cm)."""
+    from lgp_cli.optim.reach import _circle_to_column
+
+    world, _, _ = problem_06("(grasp baxterR box)")
+    model = world.model
+    q = np.random.default_rng(0).uniform(model.limits[:, 0], model.limits[:, 1], size=(4000, model.n_vars))
+    kin = forward(model, q)
+    rotation, position = world.home.rotation("bucket")[0], world.home.position("bucket")[0]
+    half = 0.5 * np.asarray(world.scene.frames["bucket"].shape.size[:2])
+    for gripper in ("baxterL", "baxterR"):
+        bound = reach_bound(model, world.home, gripper)
+        lower = _circle_to_column(world, bound, "bucket") - bound.length
+        local = (kin.position(gripper) - position) @ rotation
+        across = np.linalg.norm(np.maximum(np.abs(local[:, :2]) - half, 0.0), axis=1)
+        assert across.min() >= lower - 1e-9 and across.min() < lower + 0.1

@@ -356,7 +356,8 @@ def test_search_bounds_hold_to_ten_times_the_tolerance_as_lgp_solve_configures_t
 def test_a_skeleton_that_returns_to_a_logic_state_it_met_ranks_two_steps_deeper():
     """On 06, placing the box where it lay (or handing it back) returns to a logic state met before on
     the path: such goals wait for their pose bounds behind the loop-free goals one action longer, and
-    symbolic expansion takes the nodes in the same order."""
+    symbolic expansion takes the nodes in the same order. On 01 a push, which leaves the logic state
+    as it was, is no loop."""
     scene = load_scene(SCENES / "tool_use" / "problem-06.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
     search = Search(problem.logic, problem.start, World(scene), "p06", "tool_use", SearchOptions(max_depth=5))
@@ -378,6 +379,10 @@ def test_a_skeleton_that_returns_to_a_logic_state_it_met_ranks_two_steps_deeper(
     loopy_four = [i for i, g in enumerate(goals) if g.depth == 4 and g.revisits]
     straight_five = [i for i, g in enumerate(goals) if g.depth == 5 and not g.revisits]
     assert loopy_four and straight_five and max(straight_five) < min(loopy_four)
+    scene = load_scene(SCENES / "tool_use" / "problem-01.g")  # a push changes no fact: no loop
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p01", "tool_use", SearchOptions())
+    assert _walk(search, "(grasp baxterR stick)", "(push stickTip redBall table1)").revisits == 0
 
 
 def test_symbolic_expansion_pauses_while_bounds_are_computed_and_enough_goals_wait(monkeypatch):

@@ -1,8 +1,9 @@
 """Keyframes no configuration can meet, found before any solve: a gripper that must hold, or a held
-tool that must touch, an object still resting where the scene put it, beyond the arm's reach bound
-(`kin.reach`) plus the tool's extent. The search's failing pose bounds are mostly such touches (a
-piece too short on its own), each a second of a local solve that only stalls; the bound decides
-them in microseconds and is sound: it never rules out a keyframe some configuration meets.
+tool that must touch, an object still resting where the scene put it, or a held object that must be
+put over a support, beyond the arm's reach bound (`kin.reach`) plus the tool's or object's extent.
+The search's failing pose bounds are mostly such touches (a piece too short on its own) and, on 06,
+placements on a bucket beyond reach, each a second of a local solve that only stalls; the bound
+decides them in microseconds and is sound: it never rules out a keyframe some configuration meets.
 
 A held tool's point lies within the sum of its rigid parts' diameters of the gripper point (which the
 grasp put inside its first part; each further part touched the one before at its attach).
@@ -19,6 +20,7 @@ from ..kin.model import KinModel
 from ..kin.pairs import robot_of
 from ..kin.reach import ReachBound, reach_bound
 from ..kin.world import World
+from .modes import DYNAMIC_KINDS
 from .result import Violation
 
 REACH_SLACK = 0.02  # [m] a keyframe is ruled out only when beyond the bound by more than this (the
@@ -32,22 +34,25 @@ def out_of_reach(world: World, problem) -> list[Violation]:
     shaped = {shape.frame for shape in world.shapes}
     out = []
     for e in problem.entries:
-        if e.symbol not in ("inside", "touch") or len(e.frames) != 2:
+        if e.symbol not in ("inside", "touch", "above") or len(e.frames) != 2:
             continue
         s = grid.slice_of(e.start)
         if s < 0:
             continue
-        holder_or_tool, obj = e.frames
-        if obj not in shaped:
+        mover, fixed = e.frames  # the gripper, held tool or held object; what it must reach
+        if fixed not in shaped:
             continue
         before = world.model if s == 0 else layout.trees[layout.tree_of[s - 1]].model
-        if obj not in before.index or before.link_of[before.index[obj]] != before.n_links:
+        if fixed not in before.index or before.link_of[before.index[fixed]] != before.n_links:
             continue  # the object has moved (or moves with something) by then: no fixed position to bound
         model = layout.trees[layout.tree_of[s]].model
         if e.symbol == "inside":
-            holder, extent = holder_or_tool, 0.0
+            holder, extent = mover, 0.0
         else:
-            held = _held_by(model, world.model, holder_or_tool)
+            held = _held_by(model, world.model, mover)
+            if held is None and e.symbol == "above" and _set_down(problem, mover, s):
+                model = before  # put down at s where the hand holds it (the no-jump rows)
+                held = _held_by(model, world.model, mover)
             if held is None or not held[1]:
                 continue  # a tool not in a hand (sliding, flying), or the hand itself (its fingers reach
                 # beyond the gripper point): no bound
@@ -58,11 +63,37 @@ def out_of_reach(world: World, problem) -> list[Violation]:
         bound = bounds[holder]
         if bound is None:
             continue
-        centre, radius = _sphere(world, obj)
-        gap = bound.gap(centre) - extent - radius
+        if e.symbol == "above":  # the held object's centre over the support's top face, at any height
+            gap = _circle_to_column(world, bound, fixed) - bound.length - extent
+        else:
+            centre, radius = _sphere(world, fixed)
+            gap = bound.gap(centre) - extent - radius
         if gap > REACH_SLACK:
             out.append(Violation(f"out of reach ({e.symbol})", e.frames, s, gap))
     return sorted(out, key=lambda v: -v.amount)
+
+
+def _set_down(problem, frame: str, s: int) -> bool:
+    """Whether `frame` enters a stable mode at slice s (its pose there is the one it had just before)."""
+    seg = problem.modes.segment_at(frame, s)
+    return seg is not None and seg.start == s and seg.kind not in DYNAMIC_KINDS
+
+
+def _circle_to_column(world: World, bound: ReachBound, support: str, samples: int = 720) -> float:
+    """A lower bound [m] on the distance from the bound's circle to the column over `support`'s top face
+    (its box's x-y extent in its own frame, unbounded along its z): the least over points of the
+    circle, less the most a point between two of them can be closer (the distance is 1-Lipschitz and
+    no point of the circle is farther than π r / samples from one of them)."""
+    e1 = np.cross(bound.axis, [1.0, 0.0, 0.0] if abs(bound.axis[0]) < 0.9 else [0.0, 1.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(bound.axis, e1)
+    angle = np.linspace(0.0, 2 * np.pi, samples, endpoint=False)[:, None]
+    circle = bound.origin + bound.height * bound.axis + bound.radius * (np.cos(angle) * e1 + np.sin(angle) * e2)
+    rotation, position = world.home.rotation(support)[0], world.home.position(support)[0]
+    box = bounding_box(world.shape(support).geometry)  # (centre, half sizes) in the support's frame
+    local = (circle - position) @ rotation - box[:3]
+    outside = np.maximum(np.abs(local[:, :2]) - box[3:5], 0.0)
+    return float(np.min(np.linalg.norm(outside, axis=1))) - np.pi * bound.radius / samples
 
 
 def _held_by(model: KinModel, scene_model: KinModel, tool: str) -> tuple[str, set[int]] | None:

@@ -31,9 +31,9 @@ EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a f
 TASKS_PER_WORKER = 2  # bounds submitted ahead per worker process
 PREFIX_WORTH = 3  # a failed goal's prefix gets its own pose bound if it has this many undecided goals below
 PATIENCE = 4  # pose bounds a suspect path candidate waits for, per unit of evidence against it (`_pop_path`)
-LOOP_RANK = 2  # a step back to a logic state met before on the path ranks its node this much deeper: such
-# a skeleton does symbolically what a shorter one does (place the box, grasp it again), and on 06 two
-# of three six-action goals have one
+LOOP_RANK = 2  # a step back to a logic state met earlier on the path (not the one it starts from: a push
+# changes no fact) ranks its node this much deeper: such a skeleton does symbolically what a shorter
+# one does (place the box, grasp it again), and on 06 two of three six-action goals have one
 POSE_BACKLOG = 200  # goal nodes awaiting pose bounds above which symbolic expansion pauses while bounds
 # are being computed: expanding further only adds goals that wait behind these, and the expanding
 # process takes a core from the workers (07: 112 491 nodes made in 11 s, most never bounded)
@@ -206,7 +206,9 @@ class Search:
         state = node.state
         path = node.path()
         ancestors = {id(n) for n in path} | {id(self.root)}
-        visited = {n.state.untagged() for n in (self.root, *path)}
+        # states met before on the path, but not this one: an action that leaves the logic state as it
+        # was (a push) acts only on the geometry, and is no loop
+        visited = {n.state.untagged() for n in (self.root, *path)} - {state.untagged()}
         extra = [self.logic.atom(f) for b, f in self.learned if id(b) in ancestors and self._still_holds(b, node, f)]
         if extra:
             state = self.logic.with_facts(state, extra)
