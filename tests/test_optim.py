@@ -762,3 +762,53 @@ def test_a_path_that_ran_out_of_time_resumes_where_it_stopped(throw_setup):
     fresh = optimize_skeleton(*args, options=SolverOptions.as_lgp_solve(), earlier=keyframes)
     assert resumed.feasible and fresh.feasible and resumed.resume is None
     assert resumed.levels[-1].iterations < fresh.levels[-1].iterations
+
+
+FOLDED_BREAK = ("(grasp baxterL shaftA) (break endA baseB baxterL) (place3 baseB table1) (attach endA baseB baxterL) "
+                "(push shaftB redBall table1) (grasp baxterR redBall)")
+
+
+def _folded_break():
+    scene = load_scene(SCENES / "obstacles" / "awkward-folded-sticks.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    return World(scene), follow(problem.logic, problem.start, parse_decisions(FOLDED_BREAK))
+
+
+def test_a_landed_piece_that_is_attached_later_is_turned_half_a_turn_from_its_landing_on():
+    from lgp_cli.kin.so3 import quat_to_matrix
+    from lgp_cli.optim.solve import _landings_turned
+
+    world, steps = _folded_break()
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "pose", Settings(collisions="off"))
+    layout = problem.layout
+    turned = _landings_turned(problem)
+    changed = np.nonzero(~np.isclose(turned, layout.x0))[0]
+    landing, attached = layout.block_columns("baseB", 2), layout.block_columns("baseB", 3)  # place3, attach
+    assert set(changed) <= set(landing) | set(attached[3:])  # only baseB's yaw and attached rotation
+    assert np.isclose(abs(turned[landing[2]] - layout.x0[landing[2]]), np.pi)
+    assert np.allclose(turned[attached[:3]], layout.x0[attached[:3]])
+    half = np.diag([-1.0, -1.0, 1.0])
+    assert np.allclose(quat_to_matrix(turned[attached[3:]]), quat_to_matrix(layout.x0[attached[3:]]) @ half)
+    assert layout.block_columns("baseB", 1) is not None and set(layout.block_columns("baseB", 1)).isdisjoint(changed)
+
+    world, steps = world_and_steps("problem-05.g", THROW)  # a landing nothing attaches: no second guess
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "pose", Settings(collisions="off"))
+    assert _landings_turned(problem) is None
+
+
+def test_the_folded_sticks_break_plan_holds_at_the_keyframe_levels_with_the_piece_turned_round():
+    """From the start guess the broken-off stick lands pointing back along the one held, and the
+    attach would fold the tool again (the push then falls 2.5 cm short); turned round, it extends it."""
+    world, steps = _folded_break()
+    plan = optimize_skeleton(world, "awkward-folded-sticks.g", "tool_creation.g", [str(s.decision) for s in steps],
+                             [s.geometry for s in steps], levels=("pose", "sequence"),
+                             options=SolverOptions.as_lgp_solve())
+    pose, sequence = plan.levels
+    assert pose.feasible and sequence.feasible, (pose, sequence)
+    assert "turned half a turn" in pose.status
+    poses = plan.trajectory.objects  # at the push: the sticks in line, about .8 m from end to end
+    push = plan.trajectory.keyframes[4]
+    span = np.linalg.norm(poses["shaftB"][push, :3] - poses["shaftA"][push, :3])
+    assert 0.38 < span < 0.5  # shaft centres .44 m apart in line (.025 m side by side when folded)

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..kin.pairs import robot_of
 from ..kin.world import World
+from ..lang.scene import JointType
 from ..lang.vocabulary import GeoLiteral
 from .build import (
     HARD_MARGIN,
@@ -338,6 +339,15 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
                                        problem.nlp.objective(x), far[0].amount, 0.0, 0, 0.0, budget().tolerance,
                                        problem.nlp.n, tuple(far[:5]), hopeless=True), None
     x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0 if x0 is None else x0, budget, warm)
+    retry = level != "path" and not (result.feasible or result.hopeless or result.timed_out)
+    turned = _landings_turned(problem) if retry else None
+    if turned is not None:
+        x2, result2, multipliers2 = _solve_sharp(problem, level, turned, budget, warm)
+        if result2.feasible:
+            x, multipliers = x2, multipliers2
+            result = replace(result2, status=result2.status + ", a landed piece turned half a turn")
+        result = replace(result, seconds=result.seconds + result2.seconds,
+                         iterations=result.iterations + result2.iterations)
     for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
         missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
         if not missed:
@@ -362,6 +372,34 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         result = _infeasible_by(result, [Violation("hit off the contact normal", frames, s, max(amounts))
                                          for frames, s, *amounts in off])
     return problem, x, result, multipliers
+
+
+def _landings_turned(problem: Problem) -> np.ndarray | None:
+    """The start guess with every piece that lands (a stableOn right after its free flight) and is
+    attached later turned half a turn about its vertical, from the landing on; None if there is none.
+    An attach fixes the piece as it lies in the tool: a piece broken off a folded tool lands, in the
+    start guess, pointing back along it, and no descent turns it round to extend the tool."""
+    layout, modes = problem.layout, problem.modes
+    base = layout.base
+    x, turned = layout.x0.copy(), set()
+    for frame in sorted({seg.frame for seg in modes.segments}):
+        segs = [seg for seg in modes.segments if seg.frame == frame]
+        landing = next((b for a, b in zip(segs, segs[1:]) if a.kind == "dynamic" and b.kind == "stableOn"), None)
+        if landing is None or not any(seg.kind == "stable" and seg.start > landing.start and seg.parent is not None
+                                      and robot_of(base, base.index[seg.parent]) is None for seg in segs):
+            continue
+        for s in range(landing.start, layout.grid.T):
+            cols = layout.block_columns(frame, s)
+            if cols is None or int(cols[0]) in turned:
+                continue
+            turned.add(int(cols[0]))
+            jtype = next(b for b in layout.trees[layout.tree_of[s]].model.blocks if b.frame == frame).type
+            if jtype is JointType.transXYPhi:  # x, y, yaw
+                x[cols[2]] = (x[cols[2]] + 2 * np.pi) % (2 * np.pi) - np.pi
+            elif jtype is JointType.free:  # x, y, z, then (w, x, y, z) right-multiplied by a half turn about z
+                w, qx, qy, qz = x[cols[3:]]
+                x[cols[3:]] = (-qz, qy, -qx, w)
+    return np.clip(x, layout.lb, layout.ub) if turned else None
 
 
 def _infeasible_by(result: LevelResult, found: list[Violation]) -> LevelResult:
