@@ -768,8 +768,8 @@ FOLDED_BREAK = ("(grasp baxterL shaftA) (break endA baseB baxterL) (place3 baseB
                 "(push shaftB redBall table1) (grasp baxterR redBall)")
 
 
-def _folded_break():
-    scene = load_scene(SCENES / "obstacles" / "awkward-folded-sticks.g")
+def _folded_break(path=SCENES / "obstacles" / "awkward-folded-sticks.g"):
+    scene = load_scene(path)
     problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
     return World(scene), follow(problem.logic, problem.start, parse_decisions(FOLDED_BREAK))
 
@@ -798,10 +798,13 @@ def test_a_landed_piece_that_is_attached_later_is_turned_half_a_turn_from_its_la
     assert _landings_turned(problem) is None
 
 
-def test_the_folded_sticks_break_plan_holds_at_the_keyframe_levels_with_the_piece_turned_round():
-    """From the start guess the broken-off stick lands pointing back along the one held, and the
-    attach would fold the tool again (the push then falls 2.5 cm short); turned round, it extends it."""
-    world, steps = _folded_break()
+def test_flush_folded_sticks_break_plan_holds_at_the_keyframe_levels_with_the_piece_turned_round():
+    """Folded flush, from the start guess the broken-off stick lands pointing back along the one
+    held, and the attach would fold the tool again (the push then falls 2.5 cm short); turned
+    round, it extends it."""
+    from conftest import FIXTURES
+
+    world, steps = _folded_break(FIXTURES / "folded-flush-sticks.g")
     plan = optimize_skeleton(world, "awkward-folded-sticks.g", "tool_creation.g", [str(s.decision) for s in steps],
                              [s.geometry for s in steps], levels=("pose", "sequence"),
                              options=SolverOptions.as_lgp_solve())
@@ -812,3 +815,35 @@ def test_the_folded_sticks_break_plan_holds_at_the_keyframe_levels_with_the_piec
     push = plan.trajectory.keyframes[4]
     span = np.linalg.norm(poses["shaftB"][push, :3] - poses["shaftA"][push, :3])
     assert 0.38 < span < 0.5  # shaft centres .44 m apart in line (.025 m side by side when folded)
+
+
+def test_a_piece_broken_off_that_cuts_into_the_one_it_leaves_is_a_chord_collision():
+    """The scene's own contact (the pieces attached) is no excuse across the break's switch, as in
+    `lgp verify`: the piece moved halfway into the cap it leaves, between the last attached slice
+    and the first free one, is reported; the same motion away from it is not."""
+    from lgp_cli.kin.so3 import matrix_to_quat
+    from lgp_cli.optim.build import chords_in_collision
+    from lgp_cli.optim.evaluation import PathKinematics
+
+    world, steps = _folded_break()
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "path", Settings(steps=3, collisions="hard"))
+    layout = problem.layout
+    free = next(seg for seg in problem.modes.segments if seg.frame == "baseB" and seg.kind == "dynamic")
+    s = free.start - 1  # the last attached slice
+    x = layout.x0.copy()
+    x[layout.robot_slice(free.start)] = x[layout.robot_slice(s)]  # the hand stands still across the break
+    pk = PathKinematics(layout, x)
+    towards = pk.pos("endA", s) - pk.pos("baseB", s)  # .06 m between the caps' centres, side by side
+    cols = layout.block_columns("baseB", free.start)
+
+    def moved(fraction: float) -> dict:
+        y = x.copy()
+        y[cols[:3]] = pk.pos("baseB", s) + fraction * towards
+        y[cols[3:]] = matrix_to_quat(pk.rot("baseB", s))
+        assert np.allclose(PathKinematics(layout, y).pos("baseB", free.start), y[cols[:3]])
+        return chords_in_collision(world, problem, y, 1e-3)
+
+    into = moved(0.8)  # halfway: .4 of the way in, 2.4 cm deep
+    assert into[("endA", "baseB")][0] == s and into[("endA", "baseB")][1] > 0.005
+    assert ("endA", "baseB") not in moved(-0.8)

@@ -121,12 +121,13 @@ def _contact_frames(world: World, layout: Layout, s: int, frame: str) -> set[str
 
 
 def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry],
-              grid: TimeGrid) -> tuple[dict[int, set[frozenset]], dict[int, set[frozenset]]]:
+              grid: TimeGrid, initial: bool = True) -> tuple[dict[int, set[frozenset]], dict[int, set[frozenset]]]:
     """Per slice, the pairs of frame groups that may touch (a mode's two sides, a touch at its
     slice), and the same without lift-off (`spans`, which rule the midpoints between slices). A
     contact also holds at the slice after its span (an object leaving its parent has not moved yet
     at the switch), never at the slice before (what arrives must not cut in); a strike (touch,
-    impulse) only at its own slice."""
+    impulse) only at its own slice. `initial` False leaves out the scene's own contacts (`lgp verify`
+    has no span for them, only their start pose)."""
     spans: dict[int, list[tuple[set[str], set[str]]]] = {s: [] for s in range(grid.T)}
     lift: dict[int, list[tuple[set[str], set[str]]]] = {s: [] for s in range(grid.T)}
 
@@ -135,7 +136,7 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
             (spans if s <= last else lift)[s].append(sides(s))
 
     for seg in modes.segments:
-        if seg.parent is not None:
+        if seg.parent is not None and (initial or seg.kind != "initial"):
             add(seg.start, seg.end, True,
                 lambda s, g=seg: (_contact_frames(world, layout, s, g.parent), _group_frames(layout, s, g.frame)))
     for e in entries:
@@ -398,11 +399,13 @@ def chords_in_collision(world: World, problem: Problem, x: np.ndarray, tolerance
     chord of its world poses there (it rides on no parent across two modes), where `MidpointCollisions`
     holds it in slice s's tree, riding on the hand. For a fast throw the two differ by centimetres,
     which the NLP cannot see (the chord is no average of configurations). Other frames are where
-    `MidpointCollisions` puts them."""
+    `MidpointCollisions` puts them. A contact the scene starts with is no excuse across its switch:
+    a piece broken off must not cut into the one it leaves (what does not move keeps its start's
+    distance, which is no penetration)."""
     from ..kin.fk import forward
 
     layout, T = problem.layout, problem.grid.T
-    _, spans = problem.intended()
+    _, spans = _intended(world, layout, problem.modes, problem.entries, problem.grid, initial=False)
     pk = PathKinematics(layout, x)
     out: dict[tuple[str, str], tuple[int, float]] = {}
     for seg in problem.modes.segments:
