@@ -172,6 +172,32 @@ def test_two_short_sticks_joined_end_to_end_bring_the_ball_into_reach(tmp_path: 
     assert (last["kind"], last["parent"]) == ("stable", "baxterR")
 
 
+BREAK = ("(grasp baxterL shaftA) (break endA baseB baxterL) (place3 baseB table1) (attach endA baseB baxterL) "
+         "(push shaftB redBall table1) (grasp baxterR redBall)")
+
+
+def test_a_folded_tool_broken_and_joined_again_in_line_brings_the_ball_into_reach(tmp_path: Path):
+    """Break then attach: the stick folded alongside the held one is broken off, falls from rest onto
+    the table (its landing lasts `drop`, 0.3 s), is attached in line and pushes the ball in; feasible
+    on the path with hard collisions, accepted by `lgp verify` (free fall, the attach's touch, the
+    pieces apart, no cut across the break), the ball in the right gripper."""
+    out = tmp_path / "break"
+    solved = run("solve", SCENES / "obstacles" / "awkward-folded-sticks.g", DOMAINS / "tool_creation.g",
+                 "--skeleton", BREAK, "-o", out)
+    assert solved.exit_code == 0, solved.output
+    checked = run("verify", out / "plan.json")
+    assert checked.exit_code == 0, checked.output
+    plan = json.loads((out / "plan.json").read_text())
+    traj = plan["trajectory"]
+    modes = [m for m in traj["modes"] if m["frame"] == "baseB"]
+    assert [(m["kind"], m["parent"]) for m in modes] == [("initial", "stickA"), ("dynamic", None),
+                                                         ("stableOn", "table1"), ("stable", "endA")]
+    times = np.asarray(traj["times"])
+    assert times[modes[2]["start"]] - times[modes[1]["start"]] == pytest.approx(0.3)  # the fall
+    last = [m for m in traj["modes"] if m["frame"] == "redBall"][-1]
+    assert (last["kind"], last["parent"]) == ("stable", "baxterR")
+
+
 def test_the_parts_of_a_held_hook_move_rigidly_between_slices_in_lgp_verify(solve_once):
     """The hook's tip has no mode of its own (its shaft is grasped): between slices it swings with
     the shaft and the hand, as the optimizer has it, instead of cutting the chord of its own poses."""

@@ -847,3 +847,27 @@ def test_a_piece_broken_off_that_cuts_into_the_one_it_leaves_is_a_chord_collisio
     into = moved(0.8)  # halfway: .4 of the way in, 2.4 cm deep
     assert into[("endA", "baseB")][0] == s and into[("endA", "baseB")][1] > 0.005
     assert ("endA", "baseB") not in moved(-0.8)
+
+
+def test_a_piece_broken_off_falls_from_rest_at_the_keyframe_levels_and_its_landing_lasts_drop():
+    """A break lets the piece go without a blow: the keyframe levels place its landing a free fall
+    below (rows matching finite differences), and the landing's phase lasts `drop`, not place3's
+    0.8 s of flight after a throw; a throw's landing is no drop."""
+    from lgp_cli.optim.build import drops
+    from lgp_cli.optim.features import DropFromRest
+    from lgp_cli.optim.timing import DEFAULT_DURATIONS
+
+    world, steps = _folded_break()
+    entries = build_skeleton([s.geometry for s in steps])
+    (flight, landing), = drops(world, entries)
+    assert (flight.symbol, flight.subject, landing.symbol, landing.action) == ("dynamic", "baseB", "stableOn", 3)
+    problem = build_problem(world, entries, [s.decision.rule for s in steps], "pose", Settings(collisions="off"))
+    grid, layout = problem.grid, problem.layout
+    assert grid.times[2] - grid.times[1] == pytest.approx(DEFAULT_DURATIONS["drop"])
+    term, = [t for t in problem.terms if isinstance(t, DropFromRest)]
+    assert (term.s, term.e, term.flight_time) == (1, 2, pytest.approx(DEFAULT_DURATIONS["drop"]))
+    x = layout.x0 + 0.03 * np.random.default_rng(5).standard_normal(layout.n)
+    assert_jacobian_matches_finite_differences(lambda y: _term_dense(term, layout, y), x, term)
+
+    world, steps = world_and_steps("problem-05.g", THROW)
+    assert drops(world, build_skeleton([s.geometry for s in steps])) == []

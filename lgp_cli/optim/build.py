@@ -15,9 +15,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..kin.distance import DistanceQuery, bounding_box, bounding_sphere, box_gaps
+from ..kin.pairs import robot_of
 from ..kin.shapes import core_box
 from ..kin.world import World
 from ..lang.scene import DEFAULT_MASS
+from ..lang.vocabulary import GeoKind
 from .evaluation import PathKinematics
 from .features import (
     GRAVITY,
@@ -25,6 +27,7 @@ from .features import (
     Collisions,
     ControlCost,
     Distance,
+    DropFromRest,
     Flight,
     HitDirection,
     Homing,
@@ -224,7 +227,8 @@ def build_layout_for(world: World, entries: list[SkeletonEntry], actions: list[s
     """The time grid, modes and decision variables of one level (no terms yet)."""
     from .timing import durations_for
 
-    grid = grid or make_grid(level, durations_for(actions, settings.durations), settings.steps)
+    landings = {landing.action for _, landing in drops(world, entries)}
+    grid = grid or make_grid(level, durations_for(actions, settings.durations, landings), settings.steps)
     modes = plan_modes(world, entries, grid)
     return grid, modes, build_layout(world.model, modes, grid)
 
@@ -521,6 +525,30 @@ def _hit_directions(world: World, entries: list[SkeletonEntry], grid: TimeGrid, 
             out.extend(HitDirection(f"hit direction{suffix}", kind, e.frames, (s,) * rows[kind], s=s, e=end,
                                     core=core, flight_time=flight, gravity=gravity)
                        for kind, suffix in (("eq", ""), ("ineq", " sign")))
+    for flight, landing in drops(world, entries):
+        s, end = grid.slice_of(flight.start), grid.slice_of(landing.start)
+        if 0 <= s < end:
+            out.append(DropFromRest("drop from rest", "eq", flight.frames, (s,) * 3, s=s, e=end,
+                                    flight_time=float(grid.times[end] - grid.times[s]), gravity=gravity))
+    return out
+
+
+def drops(world: World, entries: list[SkeletonEntry]) -> list[tuple[SkeletonEntry, SkeletonEntry]]:
+    """(flight, landing) of every object let go without a blow by what no gripper holds (a piece
+    broken off: no throw, no hit) and caught by a next mode: it falls from rest."""
+    model = world.model
+    struck = {(e.frames[1], e.start) for e in entries if e.symbol == "impulse"}
+    modes = [e for e in entries if e.kind is GeoKind.MODE]
+    out = []
+    for k, e in enumerate(modes):
+        if e.symbol != "dynamic" or (e.subject, e.start) in struck:
+            continue
+        before = [m for m in modes[:k] if m.subject == e.subject]
+        if before and (before[-1].symbol != "stable" or robot_of(model, model.index[before[-1].frames[0]])):
+            continue  # thrown, or let go from a slide or a rest
+        landing = next((m for m in modes[k + 1:] if m.subject == e.subject), None)
+        if landing is not None:
+            out.append((e, landing))
     return out
 
 

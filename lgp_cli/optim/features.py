@@ -499,6 +499,28 @@ class HitDirection(Term):
 
 
 @dataclass(repr=False)
+class DropFromRest(Term):
+    """Where the keyframe levels have no velocities: B, let go without a blow (a piece broken off),
+    starts its flight at rest, so its next keyframe e lies a free fall of `flight_time` T below
+    where it was let go at slice s: the launch velocity (p_B(e) − p_B(s))/T − g T/2 = 0 [m/s]
+    (3 rows). The path level's flight then starts from a height it can fall in that time."""
+
+    s: int = 0
+    e: int = 0
+    flight_time: float = 1.0  # [s]
+    gravity: np.ndarray = field(default_factory=lambda: GRAVITY.copy())
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        (b,) = self.frames
+        T = self.flight_time
+        value = (pk.pos(b, self.e) - pk.pos(b, self.s)) / T - 0.5 * T * self.gravity
+        blocks = [(0, pk.columns(self.s), -self.scale * pk.jpos(b, self.s) / T)]
+        if pk.jpos(b, self.e) is not None:
+            blocks.append((0, pk.columns(self.e), self.scale * pk.jpos(b, self.e) / T))
+        return self.scale * value, blocks
+
+
+@dataclass(repr=False)
 class ImpulseSign(Term):
     """A hit pushes, never pulls: −u · Δv_B <= 0 with u and Δv_B as in `Impulse`. For a `planar`
     impulse, as the keyframe levels' `HitDirection` asks: `lean` |Δv_B,xy|_ε − u_xy · Δv_B <= 0, a

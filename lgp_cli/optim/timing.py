@@ -8,25 +8,29 @@ level) are prefix slices holding the start configuration at time 0; they are not
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 # Phase durations [s] per action: the time from the previous keyframe to this one. A throw's phase is
-# the wind-up and release; a landing's (place3) is the flight before it. `--duration` overrides.
+# the wind-up and release; a landing's (place3) is the flight before it, and `drop` the fall of a piece
+# broken off (let go at rest: 0.3 s is a fall of 0.44 m). `--duration` overrides.
 DEFAULT_DURATIONS: dict[str, float] = {
     "grasp": 1.5, "handover": 1.5, "place": 1.5, "graspSlide": 1.5, "push": 1.5, "slideAlong": 1.5,
     "attach": 1.5, "break": 1.0, "hit": 1.0, "hitSlide": 1.0, "hitSlideAndSit": 1.0,
-    "throw": 1.2, "place3": 0.8,
+    "throw": 1.2, "place3": 0.8, "drop": 0.3,
 }
 FALLBACK_DURATION = 1.5  # [s] for actions not listed
 
 
-def durations_for(actions: Sequence[str], overrides: Mapping[str, float] | None = None) -> tuple[float, ...]:
-    """Phase durations [s] for action names, the overrides winning over the defaults."""
+def durations_for(actions: Sequence[str], overrides: Mapping[str, float] | None = None,
+                  drops: Collection[int] = ()) -> tuple[float, ...]:
+    """Phase durations [s] for action names, the overrides winning over the defaults; the actions
+    numbered (from 1) in `drops` end a fall from rest and last `drop`."""
     table = {**DEFAULT_DURATIONS, **(overrides or {})}
-    return tuple(float(table.get(a, FALLBACK_DURATION)) for a in actions)
+    return tuple(float(table["drop"] if k in drops else table.get(a, FALLBACK_DURATION))
+                 for k, a in enumerate(actions, start=1))
 
 
 @dataclass(frozen=True)
