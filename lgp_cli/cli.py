@@ -145,7 +145,8 @@ def skeletons(scene: str, domain: str, depth: int, limit: int | None, as_json: b
               show_default=True, help="auto: a penalty at the sequence level, hard inequalities on the path.")
 @click.option("--steps", type=click.IntRange(2, 100), default=10, show_default=True, help="Path slices per action.")
 @click.option("--duration", "durations", multiple=True, metavar="ACTION=SECONDS",
-              help="Phase duration of an action (repeatable), e.g. --duration throw=0.5.")
+              help="Phase duration of an action (repeatable), e.g. --duration throw=0.5; `drop` is the "
+                   "landing of a piece broken off.")
 @click.option("--friction", type=click.FloatRange(min=0), default=0.0, show_default=True,
               help="Coulomb friction coefficient of sliding objects.")
 @click.option("--tolerance", type=click.FloatRange(min=0, min_open=True), default=1e-3, show_default=True,
