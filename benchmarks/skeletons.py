@@ -23,7 +23,8 @@ from lgp_cli.optim.solve import optimize_skeleton
 ROOT = Path(__file__).resolve().parent.parent
 HOOK_L = ("(grasp baxterL stick) (attach stickEnd tipBase baxterL) (push stickTip redBall table1) "
           "(grasp baxterR redBall)")
-CASES = [  # (scene under scenes/, domain under domains/, skeleton): the golden ones, then each creation scene's
+CASES = [  # (scene under scenes/, domain under domains/, skeleton): the golden ones, each creation scene's, then
+    # the obstacle scenes' break and attach
     ("tool_use/problem-01.g", "tool_use.g",
      "(grasp baxterR stick) (push stickTip redBall table1) (grasp baxterL redBall)"),
     ("tool_use/problem-03.g", "tool_use.g",
@@ -48,6 +49,12 @@ CASES = [  # (scene under scenes/, domain under domains/, skeleton): the golden 
     ("creation/hook-right.g", "tool_creation.g",
      "(grasp baxterR stick) (attach stickEnd tipBase baxterR) (push stickTip redBall table1) "
      "(grasp baxterL redBall)"),
+    ("obstacles/awkward-folded-sticks.g", "tool_creation.g",
+     "(grasp baxterL shaftA) (break endA baseB baxterL) (place3 baseB table1) (attach endA baseB baxterL) "
+     "(push shaftB redBall table1) (grasp baxterR redBall)"),
+    ("obstacles/awkward-tip-near-end.g", "tool_creation.g",
+     "(grasp baxterL handle) (break nearCap tipBase baxterL) (place3 tipBase table1) "
+     "(attach stickEnd tipBase baxterL) (push stickTip redBall table1) (grasp baxterR redBall)"),
 ]
 
 
