@@ -227,8 +227,9 @@ def build_layout_for(world: World, entries: list[SkeletonEntry], actions: list[s
     """The time grid, modes and decision variables of one level (no terms yet)."""
     from .timing import durations_for
 
-    landings = {landing.action for _, landing in drops(world, entries)}
-    grid = grid or make_grid(level, durations_for(actions, settings.durations, landings), settings.steps)
+    if grid is None:
+        landings = {landing.action for _, landing in drops(world, entries)}
+        grid = make_grid(level, durations_for(actions, settings.durations, landings), settings.steps)
     modes = plan_modes(world, entries, grid)
     return grid, modes, build_layout(world.model, modes, grid)
 

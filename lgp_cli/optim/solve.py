@@ -377,7 +377,7 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
 def _landings_turned(problem: Problem) -> np.ndarray | None:
     """The start guess with every piece that lands (a stableOn right after its free flight) and is
     attached later turned half a turn about its vertical, from the landing on; None if there is none.
-    An attach fixes the piece as it lies in the tool: a piece broken off a folded tool lands, in the
+    An attach fixes the piece as it lies in the tool: a piece broken off a tool folded flush lands, in the
     start guess, pointing back along it, and no descent turns it round to extend the tool."""
     layout, modes = problem.layout, problem.modes
     base = layout.base
@@ -385,7 +385,7 @@ def _landings_turned(problem: Problem) -> np.ndarray | None:
     for frame in sorted({seg.frame for seg in modes.segments}):
         segs = [seg for seg in modes.segments if seg.frame == frame]
         landing = next((b for a, b in zip(segs, segs[1:]) if a.kind == "dynamic" and b.kind == "stableOn"), None)
-        if landing is None or not any(seg.kind == "stable" and seg.start > landing.start and seg.parent is not None
+        if landing is None or not any(seg.kind == "stable" and seg.start > landing.start  # attached, not grasped
                                       and robot_of(base, base.index[seg.parent]) is None for seg in segs):
             continue
         for s in range(landing.start, layout.grid.T):

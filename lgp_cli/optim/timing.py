@@ -25,11 +25,11 @@ FALLBACK_DURATION = 1.5  # [s] for actions not listed
 
 
 def durations_for(actions: Sequence[str], overrides: Mapping[str, float] | None = None,
-                  drops: Collection[int] = ()) -> tuple[float, ...]:
+                  landings: Collection[int] = ()) -> tuple[float, ...]:
     """Phase durations [s] for action names, the overrides winning over the defaults; the actions
-    numbered (from 1) in `drops` end a fall from rest and last `drop`."""
+    numbered (from 1) in `landings` end a fall from rest and last `drop`."""
     table = {**DEFAULT_DURATIONS, **(overrides or {})}
-    return tuple(float(table["drop"] if k in drops else table.get(a, FALLBACK_DURATION))
+    return tuple(float(table["drop"] if k in landings else table.get(a, FALLBACK_DURATION))
                  for k, a in enumerate(actions, start=1))
 
 
