@@ -137,3 +137,20 @@ def test_the_base_model_is_unchanged_by_switching(world):
     apply_switch(world.model, free_flight("redBall"))
     assert world.model.var_names == fresh.var_names
     assert world.model.frames == fresh.frames
+
+
+def test_mode_trees_remember_the_trees_of_a_switch_sequence_they_built_before(world):
+    """A search builds the trees of the same skeleton prefixes again and again: the second time the
+    same switches give the very same models, equal to a fresh build, and a different sequence its own;
+    the configuration models share cannot be written to."""
+    first = [(3, free_relative("redBall", "baxterR")), (7, free_flight("redBall"))]
+    trees = mode_trees(world.model, first, n_slices=10)
+    again = mode_trees(world.model, first, n_slices=12)
+    assert [t.model for t in again] == [t.model for t in trees] and again[-1].last == 11
+    fresh = apply_switch(apply_switch(world.model, first[0][1]), first[1][1])
+    assert trees[-1].model.frames == fresh.frames and np.array_equal(trees[-1].model.q0, fresh.q0)
+    other = mode_trees(world.model, [first[0], (7, world.place_on("redBall", "table1"))], n_slices=10)
+    assert other[1].model is trees[1].model and other[2].model is not trees[2].model
+    assert other[2].model.block("redBall").type == JointType.transXYPhi
+    with pytest.raises(ValueError):
+        trees[-1].model.q0[0] = 1.0

@@ -15,6 +15,7 @@ Built once per tree (the scene's, or one per mode after a kinematic switch, see 
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
@@ -129,6 +130,9 @@ class KinModel:
         self.names: tuple[str, ...] = tuple(f.name for f in self.frames)
         self.index: dict[str, int] = {n: i for i, n in enumerate(self.names)}
         self._jacobian_columns: dict[bytes, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        # trees derived from this one by a sequence of switches (`kin.switch.mode_trees`), most recent
+        # last: a search builds the same few hundred skeleton prefixes' trees over and over
+        self.derived: OrderedDict[tuple, KinModel] = OrderedDict()
         if len(self.index) != len(self.names):
             raise KinError("frame names must be unique")
         for f in self.frames:
@@ -217,6 +221,7 @@ class KinModel:
         self.n_vars = n
         self.q0 = np.array(q0, dtype=float)
         self.limits = np.array(limits, dtype=float).reshape(n, 2)
+        self.q0.flags.writeable = self.limits.flags.writeable = False  # shared by every user of the model
         self._block_by_name = {b.name: b for b in blocks}
         self._block_by_frame = {b.frame: b for b in blocks}
 

@@ -173,16 +173,36 @@ def mode_trees(base: KinModel, switches: Sequence[tuple[int, Switch]], n_slices:
     """
     trees: list[ModeTree] = []
     model, first = base, 0
+    applied: tuple[Switch, ...] = ()
     for s, group in _by_slice(switches):
         if s >= n_slices:
             break
         if s > first:
             trees.append(ModeTree(model, first, s - 1))
         for switch in group:
-            model = apply_switch(model, switch)
+            applied += (switch,)
+            model = _derived(base, applied, model)
         first = max(s, first)
     trees.append(ModeTree(model, first, n_slices - 1))
     return trees
+
+
+DERIVED_TREES = 512  # trees remembered per base model (`KinModel.derived`), about 55 kB each for Baxter
+
+
+def _derived(base: KinModel, applied: tuple[Switch, ...], model: KinModel) -> KinModel:
+    """`base` after the switches `applied`, the last of them applied to `model` (base after the others)
+    unless remembered: a switch recompiles the whole tree (25 ms for Baxter), and models are never
+    changed once built."""
+    memo = base.derived
+    out = memo.get(applied)
+    if out is None:
+        out = memo[applied] = apply_switch(model, applied[-1])
+        if len(memo) > DERIVED_TREES:
+            memo.popitem(last=False)
+    else:
+        memo.move_to_end(applied)
+    return out
 
 
 def tree_at(trees: Sequence[ModeTree], s: int) -> ModeTree:
