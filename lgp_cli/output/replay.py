@@ -60,7 +60,7 @@ class ReplayPage:
 def configurations(model: KinModel, traj: Trajectory) -> np.ndarray:
     """(T, n) model configurations: q0 with the trajectory's robot joints set by name per slice."""
     labels = {label: i for i, label in enumerate(model.var_names)}
-    Q = np.tile(model.q0, (len(traj.times), 1))
+    Q = np.repeat(model.q0[None], len(traj.times), axis=0)  # a copy even for one slice (np.tile returns q0 itself)
     unknown = [n for n in traj.joint_names if n not in labels]
     if unknown:
         known = ", ".join(model.var_names[:12]) + (", ..." if len(model.var_names) > 12 else "")

@@ -121,7 +121,7 @@ class Motion:
 
     def _joints(self, plan: PlanData) -> np.ndarray:
         model = self.model
-        q = np.tile(model.q0, (plan.slices, 1))
+        q = np.repeat(model.q0[None], plan.slices, axis=0)
         for j, name in enumerate(plan.joint_names):
             try:
                 block = model.block(name)
