@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from collections import deque
+from dataclasses import replace
 from pathlib import Path
 
 from click.testing import CliRunner
@@ -432,3 +433,31 @@ def test_a_wreck_counts_twice_against_its_rules_and_a_pattern_that_keeps_running
     search._timeouts[_pattern(hit_left)] += 1  # as if hit_left's own had run out too
     search._path = [(1.0, hit_left), (3.0, throw)]
     assert search._pop_path()[0] == throw
+
+
+def test_a_pose_feasible_goal_with_evidence_against_its_path_gets_no_sequence_bound_of_its_own():
+    """After the right arm's hit failed on the path, the left arm's hit (same rules) goes straight to
+    the path queue, behind the throw that has its sequence bound, though it bounds cheaper at the
+    pose level; its path task continues from its pose plan and counts the sequence level it solves.
+    The throw, with nothing against it, gets its sequence bound first."""
+    from lgp_cli.optim.result import Plan
+
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
+    levels = ("pose", "sequence", "path")
+    search._apply(hit_right, levels, _failed_path(hit_right))
+    pose = LevelResult("pose", True, "converged", 0.5, 0.0, 0.0, 10, 0.1, 1e-3)
+    for node, cost in ((hit_left, 0.5), (throw, 2.0)):
+        search._apply(node, ("pose",), Plan("p05", "tool_use", node.skeleton(), (),
+                                            levels=[replace(pose, cost=cost)]))
+    assert [entry[-1] for entry in search._seq] == [throw] and search._path == [(0.5, hit_left)]
+    assert search._next_task() == (throw, ("pose", "sequence"))
+    search._apply(throw, ("pose", "sequence"), Plan("p05", "tool_use", throw.skeleton(), (),
+                                                    levels=[replace(pose, cost=2.0), replace(pose, level="sequence",
+                                                                                             cost=3.0)]))
+    search._poses_since_path = 100  # patience spent
+    assert search._pop_path() == (throw, levels)
+    assert search._pop_path() == (hit_left, levels)
+    assert search._earlier(hit_left, levels).levels[0].level == "pose"
+    computed = search.stats.computed["sequence"]
+    search._apply(hit_left, levels, _failed_path(hit_left))
+    assert search.stats.computed["sequence"] == computed + 1 and search.stats.infeasible["path"] == 2

@@ -105,6 +105,7 @@ class Search:
         self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
         self._path: list[tuple[float, Node]] = []  # (sequence cost, node): path candidates (`_pop_path`)
+        self._unsequenced: set[int] = set()  # path candidates queued with their pose cost, no sequence bound
         # Path bounds that failed (a wreck twice: still violated by a unit after the first round, such a
         # chain of blows is far off) and that ran out of time, per kind of skeleton: its rules (`_pattern`),
         # and an object with the decisions on it, for the objects the worst violation names (`_chains`:
@@ -140,11 +141,13 @@ class Search:
         return replace(solver, max_seconds=budget)
 
     def _earlier(self, node: Node, levels: tuple[str, ...]) -> Plan | None:
-        """The cached plan of the level below, whose solutions the new bound continues from; for a
-        path bound tried again, the attempt that ran out of time, which it resumes (`PathResume`)."""
+        """The cached plan of the highest level below, whose solutions the new bound continues from
+        (a path task without a sequence bound before it: the pose level's); for a path bound tried
+        again, the attempt that ran out of time, which it resumes (`PathResume`)."""
         if levels[-1] == "path" and node.id in self._timed_out:
             return self._timed_out[node.id]
-        return self.cache.get((node.skeleton(), levels[-2])) if len(levels) > 1 else None
+        return next((plan for level in reversed(levels[:-1])
+                     if (plan := self.cache.get((node.skeleton(), level))) is not None), None)
 
     def _prefix(self, node: Node, levels: tuple[str, ...]) -> Plan | None:
         """For a pose bound, the parent's feasible pose plan: the new keyframe starts where the
@@ -300,9 +303,10 @@ class Search:
         return None
 
     def _pop_path(self, patient: bool = False) -> tuple[Node, tuple[str, ...]] | None:
-        """The next path candidate: least evidence against it first, then the cheapest sequence bound,
-        then the oldest. Evidence: its own time-outs, the failed path bounds among skeletons of the same
-        rules (a wreck counts twice), and their time-outs after the first. So a pattern whose paths
+        """The next path candidate: least evidence against it first, then the cheapest sequence bound
+        (those queued without one, `_unsequenced`, after those with one, by pose cost), then the
+        oldest. Evidence: its own time-outs, the failed path bounds among skeletons of the same rules
+        (a wreck counts twice), and their time-outs after the first. So a pattern whose paths
         fail, such as a throw that must hit, waits behind patterns not yet tried; a candidate that ran
         out of its short first limit comes back, with three times as long, before a pattern that keeps
         failing gets one more try; and one time-out says little of the rules (a hit's path that needs
@@ -317,20 +321,25 @@ class Search:
         if not free:
             return None
 
-        def evidence(node: Node) -> int:
-            return self._attempts.get(node.id, 0) + max(self._failures[kind] + max(self._timeouts[kind] - 1, 0)
-                                                        for kind in (_pattern(node), *_chains(node)))
-
-        best = min(free, key=lambda e: (evidence(e[1]), e[0], e[1].id))
-        if patient and self._poses_since_path < PATIENCE * evidence(best[1]) ** 2:
+        best = min(free, key=lambda e: (self._evidence(e[1]), e[1].id in self._unsequenced, e[0], e[1].id))
+        if patient and self._poses_since_path < PATIENCE * self._evidence(best[1]) ** 2:
             return None
         self._path.remove(best)
+        self._unsequenced.discard(best[1].id)
         return best[1], ("pose", "sequence", "path")
+
+    def _evidence(self, node: Node) -> int:
+        """Evidence against a path candidate (`_pop_path`)."""
+        return self._attempts.get(node.id, 0) + max(self._failures[kind] + max(self._timeouts[kind] - 1, 0)
+                                                    for kind in (_pattern(node), *_chains(node)))
 
     def _apply(self, node: Node, levels: tuple[str, ...], plan: Plan) -> None:
         self.cache[(node.skeleton(), levels[-1])] = plan
         now = time.perf_counter() - self._start
         for result in plan.levels:
+            if result.level == "sequence" and levels[-1] == "path" and result.level not in node.results:
+                self.stats.computed[result.level] += 1  # solved in the path task (`_unsequenced`)
+                (self.stats.feasible if result.feasible else self.stats.infeasible)[result.level] += 1
             if result.level == "path":  # a retry, after one that ran out of time, replaces it
                 node.results[result.level], node.known_after[result.level] = result, now
             else:
@@ -373,7 +382,14 @@ class Search:
                 for n in node.path()[:-1]:  # the goal's solution restricted to a prefix solves it
                     n.results.setdefault(level, replace(result, status=f"implied by goal node {node.id}"))
                     n.known_after.setdefault(level, now)
-                heapq.heappush(self._seq, (result.cost, node.id, node))
+                # a goal with evidence against its path waits for it anyway (`_pop_path`), and its sequence
+                # bound would only rank it: its path task solves the sequence level (awkward-folded-sticks:
+                # 86 sequence bounds, none infeasible, took 50 of the workers' 240 s; 18 paths were tried)
+                if self._evidence(node) > 0:
+                    self._unsequenced.add(node.id)
+                    self._path.append((result.cost, node))
+                else:
+                    heapq.heappush(self._seq, (result.cost, node.id, node))
         elif level == "sequence":
             self._path.append((result.cost, node))
         else:
