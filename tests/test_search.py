@@ -461,3 +461,25 @@ def test_a_pose_feasible_goal_with_evidence_against_its_path_gets_no_sequence_bo
     computed = search.stats.computed["sequence"]
     search._apply(hit_left, levels, _failed_path(hit_left))
     assert search.stats.computed["sequence"] == computed + 1 and search.stats.infeasible["path"] == 2
+
+
+def test_a_goal_with_a_grasp_no_later_decision_uses_is_dominated_and_not_bounded():
+    """On 05, grasping the stick and then throwing the ball does what the throw alone does: the goal is
+    ruled out as dominated when it is made and never waits for a bound; placing the stick afterwards
+    names it, and so does pushing with a piece attached to the grasped one (awkward-folded-sticks:
+    shaftA held, shaftB pushes, joined through endA and baseB)."""
+    search = _p05_hits_and_throw()[0]
+    idle = _walk(search, "(grasp baxterR stick)", "(grasp baxterL blueBall)", "(throw baxterL blueBall)",
+                 "(place3 blueBall bucket)")
+    assert idle.terminal and idle.infeasible and idle not in search._pose
+    assert idle.why == "dominated: no later decision names what (grasp baxterR stick) holds"
+    placed = _walk(search, "(grasp baxterR stick)", "(grasp baxterL blueBall)", "(place baxterR stick table1)",
+                   "(throw baxterL blueBall)", "(place3 blueBall bucket)")
+    assert placed.terminal and not placed.infeasible and search._idle_hold(placed) is None
+    throw = _walk(search, "(grasp baxterL blueBall)", "(throw baxterL blueBall)", "(place3 blueBall bucket)")
+    assert search._idle_hold(throw) is None and throw in search._pose
+    scene = load_scene(SCENES / "obstacles" / "awkward-folded-sticks.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    search = Search(problem.logic, problem.start, World(scene), "afs", "tool_creation", SearchOptions())
+    push = _walk(search, "(grasp baxterL shaftA)", "(push shaftB redBall table1)", "(grasp baxterR redBall)")
+    assert push.terminal and not push.infeasible

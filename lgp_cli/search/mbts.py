@@ -34,6 +34,8 @@ PATIENCE = 4  # pose bounds a suspect path candidate waits for, per unit of evid
 LOOP_RANK = 2  # a step back to a logic state met earlier on the path (not the one it starts from: a push
 # changes no fact) ranks its node this much deeper: such a skeleton does symbolically what a shorter
 # one does (place the box, grasp it again), and on 06 two of three six-action goals have one
+TAKE_HOLD = {"grasp": 2, "graspSlide": 2, "handover": 3}  # rules that only change who holds what, with the
+# number of their leading arguments (grippers, object) that a later decision must name for it to serve
 POSE_BACKLOG = 200  # goal nodes awaiting pose bounds above which symbolic expansion pauses while bounds
 # are being computed: expanding further only adds goals that wait behind these, and the expanding
 # process takes a core from the workers (07: 112 491 nodes made in 11 s, most never bounded)
@@ -220,10 +222,36 @@ class Search:
                          node.revisits + (not succ.quit and succ.state.untagged() in visited))
             node.children.append(child)
             self.stats.nodes += 1
-            if child.terminal:
+            idle = self._idle_hold(child) if child.terminal else None
+            if idle is not None:
+                child.infeasible, child.why = True, f"dominated: no later decision names what {idle} holds"
+            elif child.terminal:
                 bisect.insort(self._pose, child, key=self.rank)
             elif child.depth < self.options.max_depth:
                 heapq.heappush(self._expand, (*self.rank(child), child))
+
+    def _idle_hold(self, goal: Node) -> str | None:
+        """A decision on the goal's path that only changes who holds what (TAKE_HOLD) and whose
+        grippers and object, with the pieces attached to it, no later decision names: the goal
+        skeleton without it does the same with one action less, so it is not tried (05: grasp the
+        stick, then throw the ball). A held object that only comes along is no plan's use: an
+        obstacle to move out of the way is placed."""
+        path = goal.path()
+        part_of = self.logic.ids.get("partOf")
+        for i, node in enumerate(path[:-1]):
+            decision = node.step.decision
+            if decision.rule not in TAKE_HOLD:
+                continue
+            mine = {self.logic.ids.get(a) for a in decision.args[:TAKE_HOLD[decision.rule]]}
+            links = [atom[2:] for atom in node.state.facts if len(atom) == 4 and atom[1] == part_of]
+            grown = True
+            while grown:  # the pieces attached to it, directly or through others
+                more = {b for a, b in links if a in mine} - mine
+                mine |= more
+                grown = bool(more)
+            if not any(self.logic.ids.get(a) in mine for later in path[i + 1:] for a in later.step.decision.args):
+                return str(decision)
+        return None
 
     @staticmethod
     def rank(node: Node) -> tuple[int, int]:
