@@ -112,8 +112,8 @@ def _failed_path(node: Node, *violations):
 
 def test_a_failed_path_counts_against_skeletons_that_do_the_same_to_the_object_its_worst_violation_names():
     """A ball struck straight at the bucket failed with the ball's flight worst: the same blow and
-    landing after the stick changed hands in between waits behind the throw; a failure that names
-    only the stick says nothing of the other skeletons' ball."""
+    landing with the stick handed to the other arm first waits behind the throw; a failure that
+    names only the stick says nothing of the other skeletons' ball."""
     from lgp_cli.optim.result import Violation
 
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
@@ -121,13 +121,13 @@ def test_a_failed_path_counts_against_skeletons_that_do_the_same_to_the_object_i
     search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=4))
     blow, land = ("(grasp baxterR stick)", "(hit stick blueBall)"), "(place3 blueBall bucket)"
     struck = _walk(search, *blow, land)
-    struck_then_handed = _walk(search, *blow, "(handover baxterR stick baxterL)", land)
+    handed_then_struck = _walk(search, blow[0], "(handover baxterR stick baxterL)", blow[1], land)
     throw = _walk(search, "(grasp baxterL blueBall)", "(throw baxterL blueBall)", land)
     levels = ("pose", "sequence", "path")
-    search._path = [(1.0, struck_then_handed), (2.0, throw)]
+    search._path = [(1.0, handed_then_struck), (2.0, throw)]
     search._apply(struck, levels, _failed_path(struck, Violation("no jump", ("stick",), 9, 0.1)))
-    assert search._pop_path() == (struck_then_handed, levels)
-    search._path = [(1.0, struck_then_handed), (2.0, throw)]
+    assert search._pop_path() == (handed_then_struck, levels)
+    search._path = [(1.0, handed_then_struck), (2.0, throw)]
     search._apply(struck, levels, _failed_path(struck, Violation("no jump", ("blueBall",), 9, 0.1)))
     assert search._pop_path() == (throw, levels)
 
