@@ -393,7 +393,7 @@ def _landings_turned(problem: Problem) -> np.ndarray | None:
             if cols is None or int(cols[0]) in turned:
                 continue
             turned.add(int(cols[0]))
-            jtype = next(b for b in layout.trees[layout.tree_of[s]].model.blocks if b.frame == frame).type
+            jtype = layout.trees[layout.tree_of[s]].model.block(frame).type
             if jtype is JointType.transXYPhi:  # x, y, yaw
                 x[cols[2]] = (x[cols[2]] + 2 * np.pi) % (2 * np.pi) - np.pi
             elif jtype is JointType.free:  # x, y, z, then (w, x, y, z) right-multiplied by a half turn about z

@@ -107,7 +107,6 @@ class Search:
         self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
         self._path: list[tuple[float, Node]] = []  # (sequence cost, node): path candidates (`_pop_path`)
-        self._unsequenced: set[int] = set()  # path candidates queued with their pose cost, no sequence bound
         # Path bounds that failed (a wreck twice: still violated by a unit after the first round, such a
         # chain of blows is far off) and that ran out of time, per kind of skeleton: its rules (`_pattern`),
         # and an object with the decisions on it, for the objects the worst violation names (`_chains`:
@@ -232,23 +231,19 @@ class Search:
 
     def _idle_hold(self, goal: Node) -> str | None:
         """A decision on the goal's path that only changes who holds what (TAKE_HOLD) and whose
-        grippers and object, with the pieces attached to it, no later decision names: the goal
+        grippers and object, with what those grippers then hold (the domain's `holds`: the pieces
+        attached to it), no later decision names: the goal
         skeleton without it does the same with one action less, so it is not tried (05: grasp the
         stick, then throw the ball). A held object that only comes along is no plan's use: an
         obstacle to move out of the way is placed."""
         path = goal.path()
-        part_of = self.logic.ids.get("partOf")
+        holds = self.logic.ids.get("holds")
         for i, node in enumerate(path[:-1]):
             decision = node.step.decision
             if decision.rule not in TAKE_HOLD:
                 continue
             mine = {self.logic.ids.get(a) for a in decision.args[:TAKE_HOLD[decision.rule]]}
-            links = [atom[2:] for atom in node.state.facts if len(atom) == 4 and atom[1] == part_of]
-            grown = True
-            while grown:  # the pieces attached to it, directly or through others
-                more = {b for a, b in links if a in mine} - mine
-                mine |= more
-                grown = bool(more)
+            mine |= {atom[3] for atom in node.state.facts if len(atom) == 4 and atom[1] == holds and atom[2] in mine}
             if not any(self.logic.ids.get(a) in mine for later in path[i + 1:] for a in later.step.decision.args):
                 return str(decision)
         return None
@@ -332,7 +327,8 @@ class Search:
 
     def _pop_path(self, patient: bool = False) -> tuple[Node, tuple[str, ...]] | None:
         """The next path candidate: least evidence against it first, then the cheapest sequence bound
-        (those queued without one, `_unsequenced`, after those with one, by pose cost), then the
+        (those queued without one, whose path task solves that level, after those with one, by pose
+        cost), then the
         oldest. Evidence: its own time-outs, the failed path bounds among skeletons of the same rules
         (a wreck counts twice), and their time-outs after the first. So a pattern whose paths
         fail, such as a throw that must hit, waits behind patterns not yet tried; a candidate that ran
@@ -349,11 +345,10 @@ class Search:
         if not free:
             return None
 
-        best = min(free, key=lambda e: (self._evidence(e[1]), e[1].id in self._unsequenced, e[0], e[1].id))
+        best = min(free, key=lambda e: (self._evidence(e[1]), "sequence" not in e[1].results, e[0], e[1].id))
         if patient and self._poses_since_path < PATIENCE * self._evidence(best[1]) ** 2:
             return None
         self._path.remove(best)
-        self._unsequenced.discard(best[1].id)
         return best[1], ("pose", "sequence", "path")
 
     def _evidence(self, node: Node) -> int:
@@ -366,7 +361,7 @@ class Search:
         now = time.perf_counter() - self._start
         for result in plan.levels:
             if result.level == "sequence" and levels[-1] == "path" and result.level not in node.results:
-                self.stats.computed[result.level] += 1  # solved in the path task (`_unsequenced`)
+                self.stats.computed[result.level] += 1  # solved in the path task, with no bound of its own
                 (self.stats.feasible if result.feasible else self.stats.infeasible)[result.level] += 1
             if result.level == "path":  # a retry, after one that ran out of time, replaces it
                 node.results[result.level], node.known_after[result.level] = result, now
@@ -414,7 +409,6 @@ class Search:
                 # bound would only rank it: its path task solves the sequence level (awkward-folded-sticks:
                 # 86 sequence bounds, none infeasible, took 50 of the workers' 240 s; 18 paths were tried)
                 if self._evidence(node) > 0:
-                    self._unsequenced.add(node.id)
                     self._path.append((result.cost, node))
                 else:
                     heapq.heappush(self._seq, (result.cost, node.id, node))
