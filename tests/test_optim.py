@@ -707,6 +707,24 @@ def test_a_solve_whose_violation_stops_shrinking_ends_after_stall_rounds_such_ro
         assert result.multipliers.mu == pytest.approx(AulaOptions.mu * AulaOptions.mu_growth ** rounds)
 
 
+
+def test_a_check_after_the_solve_makes_a_level_infeasible_and_its_violations_stay_largest_first():
+    """A collision the NLP could not see turns a feasible level infeasible and leads its report; a
+    level that failed on its own keeps its own worst row first (the touch 4 cm short, then the
+    millimetre across a switch)."""
+    from lgp_cli.optim.result import LevelResult, Violation
+    from lgp_cli.optim.solve import _infeasible_by
+
+    chord = Violation("collision across a switch (between slices)", ("table1", "tipBase"), 18, 0.0013)
+    touch = Violation("touch", ("stickEnd", "tipBase"), 19, 0.0428)
+    small = Violation("touch", ("stickEnd", "tipBase"), 19, 4e-5)
+    solved = LevelResult("path", True, "converged", 1.0, 4e-5, 0.0, 30, 1.0, 1e-3, violations=(small,))
+    failed = replace(solved, feasible=False, status="constraints remain violated", violations=(touch,))
+    assert _infeasible_by(solved, []) is solved
+    caught = _infeasible_by(solved, [chord])
+    assert not caught.feasible and caught.violations == (chord, small)
+    assert _infeasible_by(failed, [chord]).violations == (touch, chord)
+
 def test_a_wrecked_path_ends_after_its_first_round_without_another_start_guess(monkeypatch):
     """A thrown stick that must slide into a hit passes the keyframe levels, and its path is violated by
     20 m/s² of flight after every round and from every start guess: it ends after the first round,

@@ -403,11 +403,14 @@ def _landings_turned(problem: Problem) -> np.ndarray | None:
 
 
 def _infeasible_by(result: LevelResult, found: list[Violation]) -> LevelResult:
-    """The result, infeasible with the worst of `found` first, if a check after the solve found any."""
+    """The result, infeasible, with the worst five of `found` among its violations, largest first, if a
+    check after the solve found any: a solve that failed on its own still leads with its own worst row
+    (a touch 4 cm short, not the chord that grazes the table by a millimetre on the way there)."""
     if not found:
         return result
     found = sorted(found, key=lambda v: -v.amount)[:5]
-    return replace(result, feasible=False, violations=tuple(found) + result.violations)
+    return replace(result, feasible=False,
+                   violations=tuple(sorted(found + list(result.violations), key=lambda v: -v.amount)))
 
 
 def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sharpened: bool = False):
