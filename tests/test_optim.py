@@ -707,7 +707,6 @@ def test_a_solve_whose_violation_stops_shrinking_ends_after_stall_rounds_such_ro
         assert result.multipliers.mu == pytest.approx(AulaOptions.mu * AulaOptions.mu_growth ** rounds)
 
 
-
 def test_a_check_after_the_solve_makes_a_level_infeasible_and_its_violations_stay_largest_first():
     """A collision the NLP could not see turns a feasible level infeasible and leads its report; a
     level that failed on its own keeps its own worst row first (the touch 4 cm short, then the
@@ -724,6 +723,7 @@ def test_a_check_after_the_solve_makes_a_level_infeasible_and_its_violations_sta
     caught = _infeasible_by(solved, [chord])
     assert not caught.feasible and caught.violations == (chord, small)
     assert _infeasible_by(failed, [chord]).violations == (touch, chord)
+
 
 def test_a_wrecked_path_ends_after_its_first_round_without_another_start_guess(monkeypatch):
     """A thrown stick that must slide into a hit passes the keyframe levels, and its path is violated by

@@ -6,10 +6,12 @@ constraints that stay violated), and later levels are not attempted.
 
 from __future__ import annotations
 
+import heapq
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from functools import partial
+from operator import attrgetter
 
 import numpy as np
 
@@ -408,9 +410,10 @@ def _infeasible_by(result: LevelResult, found: list[Violation]) -> LevelResult:
     (a touch 4 cm short, not the chord that grazes the table by a millimetre on the way there)."""
     if not found:
         return result
-    found = sorted(found, key=lambda v: -v.amount)[:5]
-    return replace(result, feasible=False,
-                   violations=tuple(sorted(found + list(result.violations), key=lambda v: -v.amount)))
+    by_amount = attrgetter("amount")
+    worst = heapq.nlargest(5, found, key=by_amount)
+    merged = sorted(worst + list(result.violations), key=by_amount, reverse=True)
+    return replace(result, feasible=False, violations=tuple(merged))
 
 
 def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sharpened: bool = False):

@@ -232,10 +232,9 @@ class Search:
     def _idle_hold(self, goal: Node) -> str | None:
         """A decision on the goal's path that only changes who holds what (TAKE_HOLD) and whose
         grippers and object, with what those grippers then hold (the domain's `holds`: the pieces
-        attached to it), no later decision names: the goal
-        skeleton without it does the same with one action less, so it is not tried (05: grasp the
-        stick, then throw the ball). A held object that only comes along is no plan's use: an
-        obstacle to move out of the way is placed."""
+        attached to it), no later decision names: the goal skeleton without it does the same with one
+        action less, so it is not tried (05: grasp the stick, then throw the ball). A held object that
+        only comes along is no plan's use: an obstacle to move out of the way is placed."""
         path = goal.path()
         holds = self.logic.ids.get("holds")
         for i, node in enumerate(path[:-1]):
@@ -328,8 +327,7 @@ class Search:
     def _pop_path(self, patient: bool = False) -> tuple[Node, tuple[str, ...]] | None:
         """The next path candidate: least evidence against it first, then the cheapest sequence bound
         (those queued without one, whose path task solves that level, after those with one, by pose
-        cost), then the
-        oldest. Evidence: its own time-outs, the failed path bounds among skeletons of the same rules
+        cost), then the oldest. Evidence: its own time-outs, the failed path bounds among skeletons of the same rules
         (a wreck counts twice), and their time-outs after the first. So a pattern whose paths
         fail, such as a throw that must hit, waits behind patterns not yet tried; a candidate that ran
         out of its short first limit comes back, with three times as long, before a pattern that keeps
