@@ -469,11 +469,11 @@ def test_a_goal_with_a_grasp_no_later_decision_uses_is_dominated_and_not_bounded
     names it, and so does pushing with a piece attached to the grasped one (awkward-folded-sticks:
     shaftA held, shaftB pushes, joined through endA and baseB)."""
     search = _p05_hits_and_throw()[0]
-    idle = _walk(search, "(grasp baxterR stick)", "(grasp baxterL blueBall)", "(throw baxterL blueBall)",
+    idle = _walk(search, "(grasp baxterL blueBall)", "(grasp baxterR stick)", "(throw baxterL blueBall)",
                  "(place3 blueBall bucket)")
     assert idle.terminal and idle.infeasible and idle not in search._pose
     assert idle.why == "dominated: no later decision names what (grasp baxterR stick) holds"
-    placed = _walk(search, "(grasp baxterR stick)", "(grasp baxterL blueBall)", "(place baxterR stick table1)",
+    placed = _walk(search, "(grasp baxterL blueBall)", "(grasp baxterR stick)", "(place baxterR stick table1)",
                    "(throw baxterL blueBall)", "(place3 blueBall bucket)")
     assert placed.terminal and not placed.infeasible and search._idle_hold(placed) is None
     throw = _walk(search, "(grasp baxterL blueBall)", "(throw baxterL blueBall)", "(place3 blueBall bucket)")
@@ -483,3 +483,24 @@ def test_a_goal_with_a_grasp_no_later_decision_uses_is_dominated_and_not_bounded
     search = Search(problem.logic, problem.start, World(scene), "afs", "tool_creation", SearchOptions())
     push = _walk(search, "(grasp baxterL shaftA)", "(push shaftB redBall table1)", "(grasp baxterR redBall)")
     assert push.terminal and not push.infeasible
+
+
+def test_of_two_independent_decisions_the_tree_holds_one_order():
+    """Problem 06: the two grippers grasping the box and the ball, in either order, reach the same
+    logic state; the tree keeps the order whose first decision comes first as text. Decisions on a
+    shared object keep both orders and their own successors (a handover of the grasped box)."""
+    scene = load_scene(SCENES / "tool_use" / "problem-06.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p06", "tool_use", SearchOptions(max_depth=3))
+    box_first = _walk(search, "(grasp baxterR box)")
+    ball_first = _walk(search, "(grasp baxterL blueBall)")
+    search._expand_node(box_first)
+    search._expand_node(ball_first)
+    after_box = {c.decision for c in box_first.children}
+    assert "(grasp baxterL blueBall)" not in after_box and "(handover baxterR box baxterL)" in after_box
+    both = next(c for c in ball_first.children if c.decision == "(grasp baxterR box)")
+    assert search.stats.reordered >= 1
+    # the order left out reaches what the kept one does
+    left_out = problem.logic.find_decision(box_first.state, next(s.decision for s in problem.logic.successors(
+        box_first.state) if str(s.decision) == "(grasp baxterL blueBall)"))
+    assert problem.logic.apply(box_first.state, *left_out).state.untagged() == both.state.untagged()

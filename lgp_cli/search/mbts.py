@@ -20,7 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 from ..kin.world import World
-from ..logic.engine import Logic, State
+from ..logic.engine import Logic, State, Successor
 from ..optim.build import Settings
 from ..optim.nlp import BOUND_SLACK, SolverOptions
 from ..optim.result import LevelResult, Plan
@@ -64,6 +64,7 @@ class SearchStats:
     infeasible: Counter = field(default_factory=Counter)
     learned: int = 0  # INFEASIBLE facts added
     retried: int = 0  # path bounds that ran out of time and were queued again with a longer limit
+    reordered: int = 0  # decisions left out as another order of independent decisions (`Search._reordered`)
     seconds: float = 0.0
 
     def line(self, solutions: int, best: float | None) -> str:
@@ -204,19 +205,49 @@ class Search:
         return False
 
     # -- expansion -----------------------------------------------------------------------
+    def _learned_at(self, node: Node) -> list:
+        """The learned facts that hold in node's state: learned at it or an ancestor, and not reset since."""
+        ancestors = {id(n) for n in node.path()} | {id(self.root)}
+        return [self.logic.atom(f) for b, f in self.learned if id(b) in ancestors and self._still_holds(b, node, f)]
+
+    def _with_learned(self, state: State, learned: list) -> State:
+        return self.logic.with_facts(state, learned) if learned else state
+
+    def _reordered(self, node: Node, succ: Successor) -> bool:
+        """Whether decision b (succ's) after a (node's) only reorders b-then-a, which the tree holds as
+        well: a and b name no object in common, b comes first as text, and from node's parent b then a
+        are both applicable and reach the same logic state. Every sequence of decisions turns, by swapping
+        such neighbours, into one where no neighbours are out of order, which reaches the same state,
+        so the search keeps one order of independent decisions (06: a third fewer nodes at depth 5)
+        and leaves their interleavings out. Decisions on a shared object (a push, then a grasp of the
+        pushed ball) are never swapped: a push changes no fact, but the geometry follows the order."""
+        a, b = node.step.decision, succ.decision
+        if succ.quit or str(b) >= str(a) or set(a.args) & set(b.args):
+            return False
+        learned = self._learned_at(node.parent)
+        before = self._with_learned(node.parent.state, learned)
+        found = self.logic.find_decision(before, b)
+        if found is None:
+            return False
+        first = self.logic.apply(before, *found)
+        if first.quit:
+            return False
+        middle = self._with_learned(first.state, learned)
+        found = self.logic.find_decision(middle, a)
+        return found is not None and self.logic.apply(middle, *found).state.untagged() == succ.state.untagged()
+
     def _expand_node(self, node: Node) -> None:
         node.expanded = True
         self.stats.expanded += 1
-        state = node.state
         path = node.path()
-        ancestors = {id(n) for n in path} | {id(self.root)}
         # states met before on the path, but not this one: an action that leaves the logic state as it
         # was (a push) acts only on the geometry, and is no loop
-        visited = {n.state.untagged() for n in (self.root, *path)} - {state.untagged()}
-        extra = [self.logic.atom(f) for b, f in self.learned if id(b) in ancestors and self._still_holds(b, node, f)]
-        if extra:
-            state = self.logic.with_facts(state, extra)
+        visited = {n.state.untagged() for n in (self.root, *path)} - {node.state.untagged()}
+        state = self._with_learned(node.state, self._learned_at(node))
         for succ in self.logic.successors(state):
+            if node.step is not None and self._reordered(node, succ):
+                self.stats.reordered += 1
+                continue
             child = Node(next(self.counter), node, succ, succ.state, node.depth + 1,
                          node.revisits + (not succ.quit and succ.state.untagged() in visited))
             node.children.append(child)

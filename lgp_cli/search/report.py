@@ -40,7 +40,8 @@ def summary_document(result: SearchResult, folders: list[str]) -> dict:
                        "found_after": sol.found_after} for folder, sol in zip(folders, result.solutions)],
         "stats": {"expanded": stats.expanded, "nodes": stats.nodes, "computed": dict(stats.computed),
                   "feasible": dict(stats.feasible), "infeasible": dict(stats.infeasible),
-                  "learned": stats.learned, "retried": stats.retried, "seconds": stats.seconds,
+                  "learned": stats.learned, "retried": stats.retried, "reordered": stats.reordered,
+                  "seconds": stats.seconds,
                   "exhausted": result.exhausted},
     }
 
