@@ -79,14 +79,14 @@ def test_a_failure_of_a_rule_that_reads_no_learned_facts_stays_in_its_subtree():
 
 
 def test_a_landing_that_fails_is_ruled_out_below_the_same_blow_but_not_after_another_launch():
-    """place3 learns: its pose failure after the stick's blow holds while the ball flies from that blow
+    """place3 learns: its pose failure after the stick's blow holds while the ball slides from that blow
     (whatever the stick does meanwhile), and a throw, which launches the ball anew, ends it."""
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
     assert problem.logic.learns("place3") and problem.logic.learns("place")
     search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=4))
     land = "(place3 blueBall bucket)"
-    blow = ("(grasp baxterR stick)", "(hit stick blueBall)")
+    blow = ("(grasp baxterR stick)", "(hitSlide stick blueBall table1)")
     land_after_hit = _walk(search, *blow, land)
     land_after_handover = _walk(search, *blow, "(handover baxterR stick baxterL)")
     land_after_throw = _walk(search, "(grasp baxterL blueBall)", "(throw baxterL blueBall)", land)
@@ -413,7 +413,7 @@ def test_a_wreck_counts_twice_against_its_rules_and_a_pattern_that_keeps_running
     from lgp_cli.search.mbts import _pattern
 
     search, hit_right, hit_left, throw = _p05_hits_and_throw()
-    ball_hit_right, ball_hit_left = (_walk(search, f"(grasp {arm} blueBall)", "(hit blueBall stick)",
+    ball_hit_right, ball_hit_left = (_walk(search, f"(grasp {arm} blueBall)", "(hitSlide blueBall stick table1)",
                                            f"(place {arm} blueBall bucket)") for arm in ("baxterR", "baxterL"))
     levels = ("pose", "sequence", "path")
     ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
@@ -504,3 +504,27 @@ def test_of_two_independent_decisions_the_tree_holds_one_order():
     left_out = problem.logic.find_decision(box_first.state, next(s.decision for s in problem.logic.successors(
         box_first.state) if str(s.decision) == "(grasp baxterL blueBall)"))
     assert problem.logic.apply(box_first.state, *left_out).state.untagged() == both.state.untagged()
+
+
+def test_the_decision_after_a_throw_or_a_break_ends_the_flight():
+    """05: after the throw only decisions on the flying ball follow (its landings, a catch); the other
+    gripper's grasp of the stick, which would leave the ball in the air for a whole action, is left
+    out. awkward-folded-sticks: a piece broken off is caught or landed by any of its shapes (baseB
+    flies, shaftB is part of it), and a decision on the other piece waits for that."""
+    search = _p05_hits_and_throw()[0]
+    thrown = _walk(search, "(grasp baxterL blueBall)", "(throw baxterL blueBall)")
+    search._expand_node(thrown)
+    after = {c.decision for c in thrown.children}
+    assert "(place3 blueBall bucket)" in after and "(grasp baxterR blueBall)" in after
+    assert all("blueBall" in d for d in after) and search.stats.mid_flight >= 1
+    held = _walk(search, "(grasp baxterL blueBall)")
+    assert "(grasp baxterR stick)" in {c.decision for c in held.children}  # nothing in flight
+    scene = load_scene(SCENES / "obstacles" / "awkward-folded-sticks.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    search = Search(problem.logic, problem.start, World(scene), "afs", "tool_creation", SearchOptions())
+    broken = _walk(search, "(grasp baxterL shaftA)", "(break endA baseB baxterL)")
+    assert search._in_flight(broken) == {"baseB", "shaftB"}
+    search._expand_node(broken)
+    after = {c.decision for c in broken.children}
+    assert {"(place3 baseB table1)", "(grasp baxterR shaftB)"} <= after
+    assert not any(d.startswith("(push") or d == "(grasp baxterR redBall)" for d in after)

@@ -65,6 +65,7 @@ class SearchStats:
     learned: int = 0  # INFEASIBLE facts added
     retried: int = 0  # path bounds that ran out of time and were queued again with a longer limit
     reordered: int = 0  # decisions left out as another order of independent decisions (`Search._reordered`)
+    mid_flight: int = 0  # decisions left out because they leave a free flight unfinished (`Search._in_flight`)
     seconds: float = 0.0
 
     def line(self, solutions: int, best: float | None) -> str:
@@ -236,6 +237,22 @@ class Search:
         found = self.logic.find_decision(middle, a)
         return found is not None and self.logic.apply(middle, *found).state.untagged() == succ.state.untagged()
 
+    def _in_flight(self, node: Node) -> set[str]:
+        """The shapes of the pieces node's decision sets in free flight (a throw, a hit, a break): the
+        next decision must end that flight, naming one of them (a landing, a catch, a blow). No action
+        fits inside a flight: the shortest lasts 0.8 s (`optim.timing`), in which a piece let go at rest
+        falls 3 m, and one thrown up needs 4 m/s to be back at the height it left the hand at; the
+        geometry would only show it at the path level (awkward-folded-sticks: two thirds of the nodes at
+        depth 5 decided something else mid-flight)."""
+        if node.step is None:
+            return set()
+        flying = {f for lit in node.step.geometry if lit.symbol == "dynamic" for f in lit.frames}
+        if flying:
+            part_of, names = self.logic.ids.get("partOf"), self.logic.names
+            flying |= {names[atom[3]] for atom in node.state.facts
+                       if len(atom) == 4 and atom[1] == part_of and names[atom[2]] in flying}
+        return flying
+
     def _expand_node(self, node: Node) -> None:
         node.expanded = True
         self.stats.expanded += 1
@@ -244,7 +261,11 @@ class Search:
         # was (a push) acts only on the geometry, and is no loop
         visited = {n.state.untagged() for n in (self.root, *path)} - {node.state.untagged()}
         state = self._with_learned(node.state, self._learned_at(node))
+        flying = self._in_flight(node)
         for succ in self.logic.successors(state):
+            if flying and not flying & set(succ.decision.args):
+                self.stats.mid_flight += 1
+                continue
             if node.step is not None and self._reordered(node, succ):
                 self.stats.reordered += 1
                 continue
