@@ -241,3 +241,20 @@ def test_a_tool_thrown_through_the_other_hand_is_infeasible_by_the_amount_lgp_ve
              if v["kind"] == "collision" and "between slices" in v["detail"]}
     worst = max(chord, key=lambda v: v["amount"])
     assert found[frozenset(worst["frames"])] == pytest.approx(worst["amount"], rel=5e-3)  # 3 digits
+
+
+SLIDE_PAST_THE_PLACED_STICK = ("(grasp baxterR stick1) (push stick1 redBall table1) (hitSlide stick1 redBall table1) "
+                               "(place baxterR stick1 table1) (grasp baxterL redBall)")
+
+
+def test_a_ball_sliding_on_while_the_stick_is_put_down_does_not_pass_through_it(tmp_path: Path):
+    """04: the struck ball slides on while the stick that struck it is put down. Halfway across that
+    switch the optimizer used to hold the ball where it was at the slice before, so the plan came out
+    path-feasible with the ball 1.8 cm into the stick between two slices, which `lgp verify` rejects;
+    now both see the ball halfway, and the plan the optimizer calls feasible is valid."""
+    out = tmp_path / "p04"
+    solved = run("solve", SCENES / "tool_use" / "problem-04.g", DOMAINS / "tool_use.g", "--skeleton",
+                 SLIDE_PAST_THE_PLACED_STICK, "-o", out)
+    assert solved.exit_code == 0, solved.output
+    checked = run("verify", out / "plan.json")
+    assert checked.exit_code == 0, checked.output

@@ -355,6 +355,28 @@ def test_midpoint_rows_are_the_pair_distance_at_the_averaged_configuration(push_
     assert row == term.rows
 
 
+def test_halfway_across_a_switch_a_frame_that_keeps_its_joint_is_halfway_and_the_switched_one_rides_on():
+    """04: the struck ball slides (its own x, y, yaw at every slice) while the stick is put down (the
+    switch at slice s + 1). The midpoint's second configuration has the ball at slice s + 1, as `lgp
+    verify` interpolates it, the robot at s + 1, and the stick still on the hand of slice s's tree."""
+    from lgp_cli.optim.build import build_layout_for
+
+    world, steps = world_and_steps("problem-04.g", "(grasp baxterR stick1) (push stick1 redBall table1) "
+                                   "(hitSlide stick1 redBall table1) (place baxterR stick1 table1) "
+                                   "(grasp baxterL redBall)")
+    entries = build_skeleton([s.geometry for s in steps])
+    _, _, layout = build_layout_for(world, entries, [s.decision.rule for s in steps], "path", Settings(steps=4))
+    s = layout.grid.keyframes[3] - 1  # the stick is placed at the fourth keyframe
+    assert layout.tree_of[s] != layout.tree_of[s + 1]
+    j, start, end = layout.midpoint_columns(s)
+    model = layout.trees[j].model
+    ball, stick = model.block("redBall"), model.block("stick1")
+    assert np.array_equal(end[ball.slice], layout.block_columns("redBall", s + 1))
+    assert not np.array_equal(end[ball.slice], start[ball.slice])  # it slides: slices s and s + 1 differ
+    assert np.array_equal(end[stick.slice], layout.before_switch(s + 1)[1][stick.slice])
+    assert np.array_equal(end[:layout.n_robot], layout.slice_columns(s + 1)[:layout.n_robot])
+
+
 HIT = "(grasp baxterR stick) (hit stick blueBall) (place3 blueBall bucket)"
 
 

@@ -76,9 +76,20 @@ class Layout:
         """The configuration halfway between slices s and s + 1 (s = −1: the start and slice 0) is the
         mean of two configurations of slice s's tree j: returns j, the first one's x-indices (None for
         the start configuration, the tree's q0) and the second's (slice s + 1, or across a switch the
-        world just before it)."""
+        world just before it, in which a frame that keeps its joint across the switch, the same type on
+        the same parent, takes its slice s + 1 values: a ball sliding on while the stick that struck it
+        is put down is halfway there, where `lgp verify` interpolates it, not still at slice s)."""
         j = int(self.tree_of[max(s, 0)])
-        end = self.slice_columns(s + 1) if self.tree_of[s + 1] == j else self.before_switch(s + 1)[1]
+        if self.tree_of[s + 1] == j:
+            return j, (None if s < 0 else self.slice_columns(s)), self.slice_columns(s + 1)
+        end = self.before_switch(s + 1)[1].copy()
+        model, after = self.trees[j].model, self.trees[self.tree_of[s + 1]].model
+        kept = {b.frame: b for b in after.blocks}
+        for block in model.blocks:
+            other = kept.get(block.frame)
+            frame = model.index[block.frame]
+            if other is not None and other.type == block.type and after.parent[frame] == model.parent[frame]:
+                end[block.slice] = self.block_columns(block.frame, s + 1)
         return j, (None if s < 0 else self.slice_columns(s)), end
 
     def block_columns(self, frame: str, s: int) -> np.ndarray | None:

@@ -18,6 +18,7 @@ import time
 from collections import Counter, deque
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from functools import cache
 
 from ..kin.world import World
 from ..logic.engine import Logic, State, Successor
@@ -214,23 +215,23 @@ class Search:
     def _with_learned(self, state: State, learned: list) -> State:
         return self.logic.with_facts(state, learned) if learned else state
 
-    def _reordered(self, node: Node, succ: Successor) -> bool:
+    def _reordered(self, node: Node, succ: Successor, before: Callable[[], tuple[State, list]]) -> bool:
         """Whether decision b (succ's) after a (node's) only reorders b-then-a, which the tree holds as
         well: a and b name no object in common, b comes first as text, and from node's parent b then a
         are both applicable and reach the same logic state. Every sequence of decisions turns, by swapping
         such neighbours, into one where no neighbours are out of order, which reaches the same state,
         so the search keeps one order of independent decisions (06: a third fewer nodes at depth 5)
         and leaves their interleavings out. Decisions on a shared object (a push, then a grasp of the
-        pushed ball) are never swapped: a push changes no fact, but the geometry follows the order."""
+        pushed ball) are never swapped: a push changes no fact, but the geometry follows the order.
+        `before`: the parent's state as its expansion saw it, with the facts learned there."""
         a, b = node.step.decision, succ.decision
         if succ.quit or str(b) >= str(a) or set(a.args) & set(b.args):
             return False
-        learned = self._learned_at(node.parent)
-        before = self._with_learned(node.parent.state, learned)
-        found = self.logic.find_decision(before, b)
+        state, learned = before()
+        found = self.logic.find_decision(state, b)
         if found is None:
             return False
-        first = self.logic.apply(before, *found)
+        first = self.logic.apply(state, *found)
         if first.quit:
             return False
         middle = self._with_learned(first.state, learned)
@@ -262,11 +263,17 @@ class Search:
         visited = {n.state.untagged() for n in (self.root, *path)} - {node.state.untagged()}
         state = self._with_learned(node.state, self._learned_at(node))
         flying = self._in_flight(node)
+
+        @cache
+        def before() -> tuple[State, list]:
+            learned = self._learned_at(node.parent)
+            return self._with_learned(node.parent.state, learned), learned
+
         for succ in self.logic.successors(state):
             if flying and not flying & set(succ.decision.args):
                 self.stats.mid_flight += 1
                 continue
-            if node.step is not None and self._reordered(node, succ):
+            if node.step is not None and self._reordered(node, succ, before):
                 self.stats.reordered += 1
                 continue
             child = Node(next(self.counter), node, succ, succ.state, node.depth + 1,
