@@ -523,8 +523,21 @@ def test_the_decision_after_a_throw_or_a_break_ends_the_flight():
     problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
     search = Search(problem.logic, problem.start, World(scene), "afs", "tool_creation", SearchOptions())
     broken = _walk(search, "(grasp baxterL shaftA)", "(break endA baseB baxterL)")
-    assert search._in_flight(broken) == {"baseB", "shaftB"}
+    assert search._flight_of(broken.step) == {"baseB", "shaftB"}
     search._expand_node(broken)
     after = {c.decision for c in broken.children}
     assert {"(place3 baseB table1)", "(grasp baxterR shaftB)"} <= after
     assert not any(d.startswith("(push") or d == "(grasp baxterR redBall)" for d in after)
+
+
+def test_an_order_the_tree_leaves_out_mid_flight_or_on_one_tool_is_not_a_reordering():
+    """awkward-folded-sticks: striking the ball with shaftA and breaking stickB off are not swapped:
+    they are decisions on one tool (shaftA and endA are one piece), and the break first would leave
+    stickB in the air through the strike, an order the tree leaves out."""
+    scene = load_scene(SCENES / "obstacles" / "awkward-folded-sticks.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    search = Search(problem.logic, problem.start, World(scene), "afs", "tool_creation", SearchOptions())
+    struck = _walk(search, "(grasp baxterR shaftA)", "(hitSlide shaftA redBall table1)")
+    search._expand_node(struck)
+    assert "(break endA baseB baxterR)" in {c.decision for c in struck.children}
+    assert {"endA", "baseB", "shaftB"} <= search._with_parts(struck.state, {"shaftA"})

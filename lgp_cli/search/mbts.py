@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 from functools import cache
 
 from ..kin.world import World
-from ..logic.engine import Logic, State, Successor
+from ..logic.engine import Decision, Logic, State, Successor
 from ..optim.build import Settings
 from ..optim.nlp import BOUND_SLACK, SolverOptions
 from ..optim.result import LevelResult, Plan
@@ -66,7 +66,7 @@ class SearchStats:
     learned: int = 0  # INFEASIBLE facts added
     retried: int = 0  # path bounds that ran out of time and were queued again with a longer limit
     reordered: int = 0  # decisions left out as another order of independent decisions (`Search._reordered`)
-    mid_flight: int = 0  # decisions left out because they leave a free flight unfinished (`Search._in_flight`)
+    mid_flight: int = 0  # decisions left out because they leave a free flight unfinished (`Search._flight_of`)
     seconds: float = 0.0
 
     def line(self, solutions: int, best: float | None) -> str:
@@ -217,42 +217,54 @@ class Search:
 
     def _reordered(self, node: Node, succ: Successor, before: Callable[[], tuple[State, list]]) -> bool:
         """Whether decision b (succ's) after a (node's) only reorders b-then-a, which the tree holds as
-        well: a and b name no object in common, b comes first as text, and from node's parent b then a
-        are both applicable and reach the same logic state. Every sequence of decisions turns, by swapping
-        such neighbours, into one where no neighbours are out of order, which reaches the same state,
-        so the search keeps one order of independent decisions (06: a third fewer nodes at depth 5)
-        and leaves their interleavings out. Decisions on a shared object (a push, then a grasp of the
-        pushed ball) are never swapped: a push changes no fact, but the geometry follows the order.
-        `before`: the parent's state as its expansion saw it, with the facts learned there."""
+        well: a and b name no object in common (nor shapes of one piece or tool), b comes first as
+        text, from node's parent b then a are both applicable, b-then-a is not left out mid-flight
+        (`_flight_of`), and both orders reach the same logic state. Every sequence of decisions
+        turns, by swapping such neighbours, into one where none are out of order, which reaches the
+        same state, so the search keeps one order of independent decisions (06: a third fewer nodes
+        at depth 5). Decisions on a shared object (a push, then a grasp of the pushed ball) are never
+        swapped: a push changes no fact, but the geometry follows the order. `before`: the parent's
+        state as its expansion saw it, with the facts learned there."""
         a, b = node.step.decision, succ.decision
-        if succ.quit or str(b) >= str(a) or set(a.args) & set(b.args):
+        if succ.quit or str(b) >= str(a) or not _ends_flight(self._flight_of(node.parent.step), b):
+            return False
+        parent = node.parent.state
+        if self._with_parts(parent, a.args) & self._with_parts(parent, b.args):
             return False
         state, learned = before()
         found = self.logic.find_decision(state, b)
         if found is None:
             return False
         first = self.logic.apply(state, *found)
-        if first.quit:
+        if first.quit or not _ends_flight(self._flight_of(first), a):  # b-then-a would be left out mid-flight
             return False
         middle = self._with_learned(first.state, learned)
         found = self.logic.find_decision(middle, a)
         return found is not None and self.logic.apply(middle, *found).state.untagged() == succ.state.untagged()
 
-    def _in_flight(self, node: Node) -> set[str]:
-        """The shapes of the pieces node's decision sets in free flight (a throw, a hit, a break): the
+    def _flight_of(self, step: Successor | None) -> set[str]:
+        """The shapes of the pieces a decision sets in free flight (a throw, a hit, a break): the
         next decision must end that flight, naming one of them (a landing, a catch, a blow). No action
         fits inside a flight: the shortest lasts 0.8 s (`optim.timing`), in which a piece let go at rest
         falls 3 m, and one thrown up needs 4 m/s to be back at the height it left the hand at; the
         geometry would only show it at the path level (awkward-folded-sticks: two thirds of the nodes at
         depth 5 decided something else mid-flight)."""
-        if node.step is None:
+        if step is None:
             return set()
-        flying = {f for lit in node.step.geometry if lit.symbol == "dynamic" for f in lit.frames}
-        if flying:
-            part_of, names = self.logic.ids.get("partOf"), self.logic.names
-            flying |= {names[atom[3]] for atom in node.state.facts
-                       if len(atom) == 4 and atom[1] == part_of and names[atom[2]] in flying}
-        return flying
+        flying = {f for lit in step.geometry if lit.symbol == "dynamic" for f in lit.frames}
+        return self._with_parts(step.state, flying) if flying else flying
+
+    def _with_parts(self, state: State, names) -> set[str]:
+        """The names and every shape of the same pieces (`partOf`, the shapes of one body and the
+        regions attached to it, followed on: a whole tool)."""
+        part_of, ids = self.logic.ids.get("partOf"), self.logic.names
+        links = [(ids[atom[2]], ids[atom[3]]) for atom in state.facts if len(atom) == 4 and atom[1] == part_of]
+        out, grown = set(names), True
+        while grown:
+            more = {b for a, b in links if a in out} - out
+            out |= more
+            grown = bool(more)
+        return out
 
     def _expand_node(self, node: Node) -> None:
         node.expanded = True
@@ -262,7 +274,7 @@ class Search:
         # was (a push) acts only on the geometry, and is no loop
         visited = {n.state.untagged() for n in (self.root, *path)} - {node.state.untagged()}
         state = self._with_learned(node.state, self._learned_at(node))
-        flying = self._in_flight(node)
+        flying = self._flight_of(node.step)
 
         @cache
         def before() -> tuple[State, list]:
@@ -270,7 +282,7 @@ class Search:
             return self._with_learned(node.parent.state, learned), learned
 
         for succ in self.logic.successors(state):
-            if flying and not flying & set(succ.decision.args):
+            if not _ends_flight(flying, succ.decision):
                 self.stats.mid_flight += 1
                 continue
             if node.step is not None and self._reordered(node, succ, before):
@@ -557,6 +569,11 @@ class Search:
 
     def best_cost(self) -> float | None:
         return min((s.plan.cost for s in self.solutions), default=None)
+
+
+def _ends_flight(flying: set[str], decision: Decision) -> bool:
+    """Whether a decision may follow one that set these shapes in free flight: it names one of them."""
+    return not flying or bool(flying & set(decision.args))
 
 
 def _reason(result: LevelResult) -> str:

@@ -41,9 +41,7 @@ def summary_document(result: SearchResult, folders: list[str]) -> dict:
         "stats": {"expanded": stats.expanded, "nodes": stats.nodes, "computed": dict(stats.computed),
                   "feasible": dict(stats.feasible), "infeasible": dict(stats.infeasible),
                   "learned": stats.learned, "retried": stats.retried, "reordered": stats.reordered,
-                  "mid_flight": stats.mid_flight,
-                  "seconds": stats.seconds,
-                  "exhausted": result.exhausted},
+                  "mid_flight": stats.mid_flight, "seconds": stats.seconds, "exhausted": result.exhausted},
     }
 
 
