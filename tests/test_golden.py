@@ -223,24 +223,26 @@ def test_the_parts_of_a_held_hook_move_rigidly_between_slices_in_lgp_verify(solv
 THROW_AWAY = "(grasp baxterR stick) (push stick redBall table1) (throw baxterR stick) (grasp baxterL redBall)"
 
 
-def test_a_tool_thrown_through_the_other_hand_is_infeasible_by_the_amount_lgp_verify_finds(tmp_path: Path):
+def test_a_tool_thrown_away_is_judged_alike_by_the_optimizer_and_lgp_verify(tmp_path: Path):
     """Across the switch where the stick leaves the hand, `lgp verify` moves it along the chord of its
-    world poses; the NLP's midpoints keep it in the hand. On 03's push-then-throw-away skeleton that
-    chord cuts through the left gripper, and the search used to report such plans (on 01 and 03) as
-    solutions: the optimizer now checks the chord too, and finds the pair and depth that `lgp verify`
-    fails on."""
+    world poses; the NLP's midpoints keep it in the hand, and the optimizer checks the chord after the
+    solve. On 03's push-then-throw-away skeleton the two agree: a path the optimizer calls feasible is
+    valid, and one it rejects for a chord fails `lgp verify` on the same pair by the same depth (the
+    search used to report such plans on 01 and 03 as solutions). `test_optim` puts a chord through
+    the other hand on purpose."""
     out = tmp_path / "throw-away"
     solved = run("solve", SCENES / "tool_use" / "problem-03.g", DOMAINS / "tool_use.g", "--skeleton", THROW_AWAY,
                  "-o", out)
     path = json.loads((out / "plan.json").read_text())["levels"][-1]
+    assert solved.exit_code == (0 if path["feasible"] else 3), solved.output
     chord = [v for v in path["violations"] if v["feature"].startswith("collision across a switch")]
-    assert solved.exit_code != 0 and not path["feasible"] and chord, solved.output
     checked = run("verify", out / "plan.json", "--json")
-    assert checked.exit_code == 1
-    found = {frozenset(v["frames"]): v["amount"] for v in json.loads(checked.output)["violations"]
-             if v["kind"] == "collision" and "between slices" in v["detail"]}
-    worst = max(chord, key=lambda v: v["amount"])
-    assert found[frozenset(worst["frames"])] == pytest.approx(worst["amount"], rel=5e-3)  # 3 digits
+    assert checked.exit_code == (0 if path["feasible"] else 1), checked.output
+    if chord:
+        found = {frozenset(v["frames"]): v["amount"] for v in json.loads(checked.output)["violations"]
+                 if v["kind"] == "collision" and "between slices" in v["detail"]}
+        worst = max(chord, key=lambda v: v["amount"])
+        assert found[frozenset(worst["frames"])] == pytest.approx(worst["amount"], rel=5e-3)  # 3 digits
 
 
 SLIDE_PAST_THE_PLACED_STICK = ("(grasp baxterR stick1) (push stick1 redBall table1) (hitSlide stick1 redBall table1) "

@@ -377,6 +377,30 @@ def test_halfway_across_a_switch_a_frame_that_keeps_its_joint_is_halfway_and_the
     assert np.array_equal(end[:layout.n_robot], layout.slice_columns(s + 1)[:layout.n_robot])
 
 
+def test_a_chord_across_the_release_through_the_other_hand_is_found_with_its_depth():
+    """03's stick thrown away: its first slice in flight put where the chord from the hand runs through
+    the left gripper. `chords_in_collision` finds the stick and that gripper, at the slice before the
+    release, the finger more than a centimetre deep; from the start guess's own flight it does not."""
+    from lgp_cli.optim.build import chords_in_collision
+    from lgp_cli.optim.evaluation import PathKinematics
+
+    world, steps = world_and_steps("problem-03.g", "(grasp baxterR stick) (push stick redBall table1) "
+                                   "(throw baxterR stick) (grasp baxterL redBall)")
+    entries = build_skeleton([s.geometry for s in steps])
+    problem = build_problem(world, entries, [s.decision.rule for s in steps], "path", Settings(steps=4))
+    layout, x = problem.layout, problem.layout.x0.copy()
+    flight = next(seg for seg in problem.modes.segments if seg.frame == "stick" and seg.kind == "dynamic")
+    s = flight.start - 1
+    pk = PathKinematics(layout, x)
+    target = pk.pos("l_gripper_l_finger_collision0", s)
+    x[layout.block_columns("stick", s + 1)[:3]] = 2 * target - pk.pos("stick", s)  # the chord's midpoint there
+    found = chords_in_collision(world, problem, x, 1e-3)
+    hits = {pair: v for pair, v in found.items() if "stick" in pair and any(f.startswith("l_gripper") for f in pair)}
+    assert hits and {at for at, _ in hits.values()} == {s} and max(d for _, d in hits.values()) > 0.01
+    x[layout.block_columns("stick", s + 1)[:3]] = layout.x0[layout.block_columns("stick", s + 1)[:3]]
+    assert not {pair for pair in chords_in_collision(world, problem, x, 1e-3) if pair in hits}  # the start guess's own
+
+
 HIT = "(grasp baxterR stick) (hit stick blueBall) (place3 blueBall bucket)"
 
 
