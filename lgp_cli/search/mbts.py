@@ -257,8 +257,8 @@ class Search:
     def _with_parts(self, state: State, names) -> set[str]:
         """The names and every shape of the same pieces (`partOf`, the shapes of one body and the
         regions attached to it, followed on: a whole tool)."""
-        part_of, ids = self.logic.ids.get("partOf"), self.logic.names
-        links = [(ids[atom[2]], ids[atom[3]]) for atom in state.facts if len(atom) == 4 and atom[1] == part_of]
+        part_of, name = self.logic.ids.get("partOf"), self.logic.names
+        links = [(name[atom[2]], name[atom[3]]) for atom in state.facts if len(atom) == 4 and atom[1] == part_of]
         out, grown = set(names), True
         while grown:
             more = {b for a, b in links if a in out} - out
