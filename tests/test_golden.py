@@ -20,6 +20,16 @@ def run(*args) -> object:
     return result
 
 
+def solved_and_verified(scene: Path, domain: Path, skeleton: str, out: Path) -> tuple[dict, str]:
+    """`lgp solve --skeleton` into out, which must find the path feasible, and `lgp verify`, which must
+    accept it: the plan document and the checker's report."""
+    solved = run("solve", scene, domain, "--skeleton", skeleton, "-o", out)
+    assert solved.exit_code == 0, solved.output
+    checked = run("verify", out / "plan.json")
+    assert checked.exit_code == 0, checked.output
+    return json.loads((out / "plan.json").read_text()), checked.output
+
+
 THROW = "(grasp baxterL blueBall) (throw baxterL blueBall) (place3 blueBall bucket)"
 
 
@@ -45,13 +55,8 @@ KNOCK_THEN_THROW = ("(grasp baxterR box) (handover baxterR box baxterL) (hitSlid
 
 
 def test_problem_06_box_knocks_the_ball_to_the_other_hand_which_throws_it_onto_the_bucket(tmp_path: Path):
-    out = tmp_path / "p06"
-    solved = run("solve", SCENES / "tool_use" / "problem-06.g", DOMAINS / "tool_use.g", "--skeleton",
-                 KNOCK_THEN_THROW, "-o", out)
-    assert solved.exit_code == 0, solved.output
-    checked = run("verify", out / "plan.json")
-    assert checked.exit_code == 0, checked.output
-    doc = json.loads((out / "plan.json").read_text())
+    doc, _ = solved_and_verified(SCENES / "tool_use" / "problem-06.g", DOMAINS / "tool_use.g", KNOCK_THEN_THROW,
+                                 tmp_path / "p06")
     objects = doc["trajectory"]["objects"]
     start, ball, bucket = objects["blueBall"][0], objects["blueBall"][-1], objects["bucket"][-1]
     assert abs(ball[0] - bucket[0]) <= 0.15 and abs(ball[1] - bucket[1]) <= 0.15  # on the .3 m plate
@@ -160,14 +165,10 @@ def test_two_short_sticks_joined_end_to_end_bring_the_ball_into_reach(tmp_path: 
     """The attach plan of the two-sticks scene: feasible on the path, accepted by `lgp verify` (which
     checks that the joined pieces keep their relative pose and touched when joined), the ball ends in
     the right gripper."""
-    out = tmp_path / "attach"
-    solved = run("solve", SCENES / "creation" / "two-sticks.g", DOMAINS / "tool_creation.g", "--skeleton", ATTACH,
-                 "-o", out)
-    assert solved.exit_code == 0, solved.output
-    checked = run("verify", out / "plan.json")
-    assert checked.exit_code == 0, checked.output
-    assert "attach touch" in checked.output and "not applicable" not in checked.output.split("attach touch")[1][:40]
-    traj = json.loads((out / "plan.json").read_text())["trajectory"]
+    plan, report = solved_and_verified(SCENES / "creation" / "two-sticks.g", DOMAINS / "tool_creation.g", ATTACH,
+                                       tmp_path / "attach")
+    assert "attach touch" in report and "not applicable" not in report.split("attach touch")[1][:40]
+    traj = plan["trajectory"]
     last = [m for m in traj["modes"] if m["frame"] == "redBall"][-1]
     assert (last["kind"], last["parent"]) == ("stable", "baxterR")
 
@@ -181,13 +182,8 @@ def test_a_folded_tool_broken_and_joined_again_in_line_brings_the_ball_into_reac
     the table (its landing lasts `drop`, 0.3 s), is attached in line and pushes the ball in; feasible
     on the path with hard collisions, accepted by `lgp verify` (free fall, the attach's touch, the
     pieces apart, no cut across the break), the ball in the right gripper."""
-    out = tmp_path / "break"
-    solved = run("solve", SCENES / "obstacles" / "awkward-folded-sticks.g", DOMAINS / "tool_creation.g",
-                 "--skeleton", BREAK, "-o", out)
-    assert solved.exit_code == 0, solved.output
-    checked = run("verify", out / "plan.json")
-    assert checked.exit_code == 0, checked.output
-    plan = json.loads((out / "plan.json").read_text())
+    plan, _ = solved_and_verified(SCENES / "obstacles" / "awkward-folded-sticks.g", DOMAINS / "tool_creation.g",
+                                  BREAK, tmp_path / "break")
     traj = plan["trajectory"]
     modes = [m for m in traj["modes"] if m["frame"] == "baseB"]
     assert [(m["kind"], m["parent"]) for m in modes] == [("initial", "stickA"), ("dynamic", None),
@@ -254,9 +250,5 @@ def test_a_ball_sliding_on_while_the_stick_is_put_down_does_not_pass_through_it(
     switch the optimizer used to hold the ball where it was at the slice before, so the plan came out
     path-feasible with the ball 1.8 cm into the stick between two slices, which `lgp verify` rejects;
     now both see the ball halfway, and the plan the optimizer calls feasible is valid."""
-    out = tmp_path / "p04"
-    solved = run("solve", SCENES / "tool_use" / "problem-04.g", DOMAINS / "tool_use.g", "--skeleton",
-                 SLIDE_PAST_THE_PLACED_STICK, "-o", out)
-    assert solved.exit_code == 0, solved.output
-    checked = run("verify", out / "plan.json")
-    assert checked.exit_code == 0, checked.output
+    solved_and_verified(SCENES / "tool_use" / "problem-04.g", DOMAINS / "tool_use.g", SLIDE_PAST_THE_PLACED_STICK,
+                        tmp_path / "p04")

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 from functools import cache
 
 from ..kin.world import World
-from ..logic.engine import Decision, Logic, State, Successor
+from ..logic.engine import NO_TAG, Decision, Logic, State, Successor
 from ..optim.build import Settings
 from ..optim.nlp import BOUND_SLACK, SolverOptions
 from ..optim.result import LevelResult, Plan
@@ -54,6 +54,18 @@ class SearchOptions:
     # later with three times as long, up to solver.max_seconds (`_pop_path`): a failing hit no longer
     # holds up the push
     ordered: bool = False  # apply path bounds in submission order too (workers then wait for them)
+
+
+@dataclass(frozen=True)
+class _Before:
+    """What one expansion knows of the expanded node's parent, for every child's `Search._reordered`:
+    its state with the facts learned there, those facts, what its decision set in flight, and the
+    shapes, with their pieces, that the node's own decision names."""
+
+    state: State
+    learned: list
+    flying: set
+    a_parts: set
 
 
 @dataclass
@@ -215,7 +227,7 @@ class Search:
     def _with_learned(self, state: State, learned: list) -> State:
         return self.logic.with_facts(state, learned) if learned else state
 
-    def _reordered(self, node: Node, succ: Successor, before: Callable[[], tuple[State, list]]) -> bool:
+    def _reordered(self, node: Node, succ: Successor, before: Callable[[], _Before]) -> bool:
         """Whether decision b (succ's) after a (node's) only reorders b-then-a, which the tree holds as
         well: a and b name no object in common (nor shapes of one piece or tool), b comes first as
         text, from node's parent b then a are both applicable, b-then-a is not left out mid-flight
@@ -223,22 +235,21 @@ class Search:
         turns, by swapping such neighbours, into one where none are out of order, which reaches the
         same state, so the search keeps one order of independent decisions (06: a third fewer nodes
         at depth 5). Decisions on a shared object (a push, then a grasp of the pushed ball) are never
-        swapped: a push changes no fact, but the geometry follows the order. `before`: the parent's
-        state as its expansion saw it, with the facts learned there."""
+        swapped: a push changes no fact, but the geometry follows the order. `before`: what the
+        expansion knows of node's parent, the same for all of node's children (`_Before`)."""
         a, b = node.step.decision, succ.decision
-        if succ.quit or str(b) >= str(a) or not _ends_flight(self._flight_of(node.parent.step), b):
+        if succ.quit or str(b) >= str(a):
             return False
-        parent = node.parent.state
-        if self._with_parts(parent, a.args) & self._with_parts(parent, b.args):
+        parent = before()
+        if not _ends_flight(parent.flying, b) or parent.a_parts & self._with_parts(node.parent.state, b.args):
             return False
-        state, learned = before()
-        found = self.logic.find_decision(state, b)
+        found = self.logic.find_decision(parent.state, b)
         if found is None:
             return False
-        first = self.logic.apply(state, *found)
+        first = self.logic.apply(parent.state, *found)
         if first.quit or not _ends_flight(self._flight_of(first), a):  # b-then-a would be left out mid-flight
             return False
-        middle = self._with_learned(first.state, learned)
+        middle = self._with_learned(first.state, parent.learned)
         found = self.logic.find_decision(middle, a)
         return found is not None and self.logic.apply(middle, *found).state.untagged() == succ.state.untagged()
 
@@ -257,14 +268,18 @@ class Search:
     def _with_parts(self, state: State, names) -> set[str]:
         """The names and every shape of the same pieces (`partOf`, the shapes of one body and the
         regions attached to it, followed on: a whole tool)."""
-        part_of, name = self.logic.ids.get("partOf"), self.logic.names
-        links = [(name[atom[2]], name[atom[3]]) for atom in state.facts if len(atom) == 4 and atom[1] == part_of]
+        name = self.logic.names
+        links = [(name[atom[2]], name[atom[3]]) for atom in self._facts(state, "partOf", 2)]
         out, grown = set(names), True
         while grown:
             more = {b for a, b in links if a in out} - out
             out |= more
             grown = bool(more)
         return out
+
+    def _facts(self, state: State, predicate: str, arity: int) -> list:
+        """The state's untagged atoms of a predicate with that many arguments (from its index)."""
+        return state.index().get((NO_TAG, self.logic.ids.get(predicate), arity + 2), [])
 
     def _expand_node(self, node: Node) -> None:
         node.expanded = True
@@ -277,9 +292,10 @@ class Search:
         flying = self._flight_of(node.step)
 
         @cache
-        def before() -> tuple[State, list]:
-            learned = self._learned_at(node.parent)
-            return self._with_learned(node.parent.state, learned), learned
+        def before() -> _Before:
+            parent, learned = node.parent, self._learned_at(node.parent)
+            return _Before(self._with_learned(parent.state, learned), learned, self._flight_of(parent.step),
+                           self._with_parts(parent.state, node.step.decision.args))
 
         for succ in self.logic.successors(state):
             if not _ends_flight(flying, succ.decision):
@@ -307,13 +323,12 @@ class Search:
         action less, so it is not tried (05: grasp the stick, then throw the ball). A held object that
         only comes along is no plan's use: an obstacle to move out of the way is placed."""
         path = goal.path()
-        holds = self.logic.ids.get("holds")
         for i, node in enumerate(path[:-1]):
             decision = node.step.decision
             if decision.rule not in TAKE_HOLD:
                 continue
             mine = {self.logic.ids.get(a) for a in decision.args[:TAKE_HOLD[decision.rule]]}
-            mine |= {atom[3] for atom in node.state.facts if len(atom) == 4 and atom[1] == holds and atom[2] in mine}
+            mine |= {atom[3] for atom in self._facts(node.state, "holds", 2) if atom[2] in mine}
             if not any(self.logic.ids.get(a) in mine for later in path[i + 1:] for a in later.step.decision.args):
                 return str(decision)
         return None
@@ -398,9 +413,9 @@ class Search:
     def _pop_path(self, patient: bool = False) -> tuple[Node, tuple[str, ...]] | None:
         """The next path candidate: least evidence against it first, then the cheapest sequence bound
         (those queued without one, whose path task solves that level, after those with one, by pose
-        cost), then the oldest. Evidence: its own time-outs, the failed path bounds among skeletons of the same rules
-        (a wreck counts twice), and their time-outs after the first. So a pattern whose paths
-        fail, such as a throw that must hit, waits behind patterns not yet tried; a candidate that ran
+        cost), then the oldest. Evidence: its own time-outs, the failed path bounds among skeletons of
+        the same rules (a wreck counts twice), and their time-outs after the first. So a pattern whose
+        paths fail, such as a throw that must hit, waits behind patterns not yet tried; a candidate that ran
         out of its short first limit comes back, with three times as long, before a pattern that keeps
         failing gets one more try; and one time-out says little of the rules (a hit's path that needs
         longer), but a pattern whose candidates keep running out of time yields the path slot (two-sticks:
