@@ -41,6 +41,9 @@ DecisionRule attach {
     geo(touch X Y) geo(overlap X Y) geo(stable X Y) }
 }
 
+## a piece that moved (the lesson about grasping it ends) may now be attached where an attach failed
+Rule { Y, { block(INFEASIBLE grasp ANY Y) } { (INFEASIBLE attach ANY Y ANY)! block(INFEASIBLE attach ANY Y ANY) } }
+
 ## break: gripper G holds X's piece; the attached piece Y comes off without force and falls free
 DecisionRule break {
   X, Y, G

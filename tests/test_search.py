@@ -541,3 +541,40 @@ def test_an_order_the_tree_leaves_out_mid_flight_or_on_one_tool_is_not_a_reorder
     search._expand_node(struck)
     assert "(break endA baseB baxterR)" in {c.decision for c in struck.children}
     assert {"endA", "baseB", "shaftB"} <= search._with_parts(struck.state, {"shaftA"})
+
+
+def test_an_attach_that_failed_after_its_piece_was_struck_teaches_nothing_above_the_blow():
+    """tool_creation.g: a blow (or any move) of a piece ends what was learned about attaching it, as it
+    ends what was learned about grasping it. An attach that failed after the stick struck the piece
+    away must not rule out the same attach where the piece still lies where the scene put it (two-sticks:
+    the intended plan was lost this way, 77 s into a search)."""
+    scene = load_scene(SCENES / "creation" / "two-sticks.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    search = Search(problem.logic, problem.start, World(scene), "two-sticks", "tool_creation", SearchOptions())
+    attach = "(attach endA baseB baxterL)"
+    struck = _walk(search, "(grasp baxterL shaftA)", "(hit shaftA baseB)")
+    after_blow = _walk(search, "(grasp baxterL shaftA)", "(hit shaftA baseB)", attach)
+    in_place = _walk(search, "(grasp baxterL shaftA)", attach)
+    search._label_infeasible(after_blow, _failed("pose"))
+    assert search.stats.learned == 1 and search.learned[-1][0] is struck
+    assert after_blow.infeasible and not in_place.infeasible
+
+
+def test_a_lesson_does_not_rule_out_a_decision_a_pose_bound_showed_feasible():
+    """On 05, baxterR's out-of-reach grasp of the ball is learned where the ball last moved (the root)
+    and rules out the same grasp after baxterL took the stick, unless a pose bound found it feasible
+    there: the geometry outranks the lesson."""
+    scene = load_scene(SCENES / "tool_use" / "problem-05.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    grasp = "(grasp baxterR blueBall)"
+    for shown_feasible in (False, True):
+        search = Search(problem.logic, problem.start, World(scene), "p05", "tool_use", SearchOptions(max_depth=3))
+        failed = _walk(search, grasp)
+        later = _walk(search, "(grasp baxterL stick)", grasp)
+        if shown_feasible:
+            later.results["pose"] = LevelResult("pose", True, "converged", 0.5, 0.0, 0.0, 10, 0.1, 1e-3)
+        search._label_infeasible(failed, _failed("pose"))
+        assert search.stats.learned == 1
+        assert later.infeasible is not shown_feasible
+        assert shown_feasible or later.why.startswith("learned")
+

@@ -193,9 +193,10 @@ class Search:
         branch = branch or self.root
         self.learned.append((branch, fact))
         self.stats.learned += 1
-        for n in branch.subtree():  # the same decision elsewhere below the branch point, while it holds
+        for n in branch.subtree():  # the same decision elsewhere below the branch point, while it holds,
+            # unless a pose bound showed it feasible there: the geometry outranks the lesson
             if n.step is not None and n.step.decision == decision and not n.infeasible \
-                    and n.parent is not None and self._still_holds(branch, n.parent, fact):
+                    and not _pose_feasible(n) and n.parent is not None and self._still_holds(branch, n.parent, fact):
                 for m in n.subtree():
                     m.infeasible, m.why = True, f"learned: {' '.join(fact)}"
 
@@ -584,6 +585,12 @@ class Search:
 
     def best_cost(self) -> float | None:
         return min((s.plan.cost for s in self.solutions), default=None)
+
+
+def _pose_feasible(node: Node) -> bool:
+    """Whether a pose bound, the node's own or a goal's below it, showed the node feasible."""
+    result = node.results.get("pose")
+    return result is not None and result.feasible
 
 
 def _ends_flight(flying: set[str], decision: Decision) -> bool:
