@@ -126,3 +126,17 @@ def test_a_domain_sets_phase_durations_and_the_command_line_overrides_them(tmp_p
     plan = json.loads((out / "plan.json").read_text())
     assert plan["settings"]["durations"] == {"grasp": 2.5, "throw": 0.7}
     assert plan["trajectory"]["times"] == pytest.approx([0.0, 2.5, 3.2])
+
+
+def test_a_sequence_level_that_leaves_a_box_inside_the_table_says_how_deep(tmp_path: Path):
+    """06's blow from under the ball: the sequence level's collision penalty leaves the box centimetres
+    inside the table; `lgp solve` prints it on the level's line and writes it to plan.json."""
+    out = tmp_path / "hit"
+    result = run("solve", SCENES / "tool_use" / "problem-06.g", DOMAINS / "tool_use.g", "--skeleton",
+                 "(grasp baxterL box) (hit box blueBall) (place3 blueBall bucket)", "--level", "sequence", "-o", out)
+    assert result.exit_code == 0, result.output
+    line = next(line for line in result.output.splitlines() if line.startswith("sequence"))
+    assert "shapes overlap" in line
+    levels = json.loads((out / "plan.json").read_text())["levels"]
+    assert levels[0]["overlap"] == 0.0 and levels[1]["overlap"] > 0.05
+    assert f"{100 * levels[1]['overlap']:.1f} cm" in line

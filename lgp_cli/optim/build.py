@@ -307,6 +307,16 @@ def hard_collisions(settings: Settings, level: str) -> bool:
     return _collision_mode(settings, level) == "hard"
 
 
+def penalty_overlap(problem: Problem, x: np.ndarray) -> float:
+    """The deepest overlap [m] (0 if none) of the pairs whose collision rows are only a penalty (the
+    sequence level's, the pairs it watches): how far the solution still has one shape inside another."""
+    terms = [t for t in problem.terms if isinstance(t, Collisions) and t.kind == "sos" and t.rows]
+    if not terms:
+        return 0.0
+    pk = PathKinematics(problem.layout, x)
+    return max(0.0, max(float(np.max(t.evaluate(pk)[0])) / t.scale - t.margin for t in terms))
+
+
 def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: Settings,
                       level: str) -> dict[tuple[str, str], int]:
     """Pairs closer than half the hard margin at a slice of solution x where the problem did not

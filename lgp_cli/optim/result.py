@@ -42,6 +42,7 @@ class LevelResult:
     violations: tuple[Violation, ...] = ()  # the worst few, largest first
     timed_out: bool = False  # infeasible only because the time limit came first: undecided
     hopeless: bool = False  # so far off (a wreck) that no other start guess is tried
+    overlap: float = 0.0  # [m] the deepest overlap of two shapes left where collisions are only a penalty
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ from .build import (
     collisions_missed,
     hard_collisions,
     hits_off_normal,
+    penalty_overlap,
 )
 from .evaluation import PathKinematics
 from .features import SHARP_ROUNDING, Impulse
@@ -369,6 +370,8 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         chords = chords_in_collision(world, problem, x, options.tolerance)
         result = _infeasible_by(result, [Violation("collision across a switch (between slices)", pair, s, depth)
                                          for pair, (s, depth) in chords.items()])
+    if result.feasible and not hard_collisions(settings, level):  # how deep a penalty left shapes inside others
+        result = replace(result, overlap=penalty_overlap(problem, x))
     if result.feasible and level == "path":  # a blow the contact normal does not carry (a box struck near an edge)
         off = hits_off_normal(world, problem, x, options.tolerance)
         result = _infeasible_by(result, [Violation("hit off the contact normal", frames, s, max(amounts))
@@ -450,5 +453,6 @@ def _with_events(traj: Trajectory, entries: list[SkeletonEntry], problem: Proble
 
 def level_row(result: LevelResult) -> str:
     verdict = "feasible" if result.feasible else "INFEASIBLE"
+    overlap = f"  shapes overlap {100 * result.overlap:.1f} cm (a penalty here)" if result.overlap > 0 else ""
     return (f"{result.level:<9} {verdict:<10} cost {result.cost:10.4g}  eq {result.max_eq:8.2e}  "
-            f"ineq {result.max_ineq:8.2e}  {result.iterations:4d} it  {result.seconds:6.2f} s")
+            f"ineq {result.max_ineq:8.2e}  {result.iterations:4d} it  {result.seconds:6.2f} s{overlap}")

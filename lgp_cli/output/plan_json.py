@@ -165,7 +165,7 @@ def _levels(plan: Plan) -> list[dict]:
             "level": r.level, "feasible": bool(r.feasible), "status": str(r.status), "cost": _finite_or_none(r.cost),
             "max_eq": _finite_or_none(abs(r.max_eq)), "max_ineq": _finite_or_none(abs(r.max_ineq)),
             "iterations": int(r.iterations), "seconds": max(_bounded(r.seconds), 0.0),
-            "tolerance": _bounded(r.tolerance), "n_vars": int(r.n_vars),
+            "tolerance": _bounded(r.tolerance), "n_vars": int(r.n_vars), "overlap": _bounded(r.overlap),
             "violations": [{"feature": v.feature, "frames": list(v.frames), "slice": int(v.slice),
                             "amount": _finite_or_none(v.amount)} for v in r.violations],
         })
