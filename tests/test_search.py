@@ -258,6 +258,25 @@ def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_r
     assert [search._pop_path() for _ in range(3)] == [(hit_left, levels), (throw, levels), (hit_right, levels)]
 
 
+def test_a_path_that_ran_out_of_time_nearly_feasible_is_tried_again_first():
+    """A time-out with every violation within CLOSE_CALL tolerances was converging: it is no evidence
+    against the candidate, whose retry (three times as long, resuming) comes before the untried ones;
+    one that ran out far from feasible waits behind them."""
+    from lgp_cli.optim.result import Plan
+    from lgp_cli.search.mbts import CLOSE_CALL
+
+    levels = ("pose", "sequence", "path")
+    ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
+    for amount, first in ((0.5 * CLOSE_CALL * 1e-3, True), (2 * CLOSE_CALL * 1e-3, False)):
+        search, hit_right, hit_left, throw = _p05_hits_and_throw()
+        search._path = [(3.0, throw), (2.0, hit_left), (1.0, hit_right)]
+        assert search._pop_path() == (hit_right, levels)
+        late = LevelResult("path", False, "time limit", 9.0, amount, 0.0, 100, 5.0, 1e-3, timed_out=True)
+        search._apply(hit_right, levels, Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late]))
+        assert search._solver_for(hit_right, levels).max_seconds == 3 * search.options.path_budget
+        assert (search._pop_path() == (hit_right, levels)) is first
+
+
 def test_a_path_bound_waits_while_a_sequence_bound_that_may_rank_cheaper_is_computed():
     """Two workers, one path candidate and another goal's sequence bound in flight: the free slots take
     other bounds, not the path; once the sequence bound is in, the path candidate goes."""
@@ -287,7 +306,8 @@ def test_a_path_bound_waits_while_a_sequence_bound_that_may_rank_cheaper_is_comp
 
 
 def test_path_candidates_with_evidence_against_them_wait_for_pose_bounds_the_more_the_more_evidence():
-    """The throw's path ran out of its short first limit once; the hits' rules have failed three times.
+    """The throw's path ran out of its short first limit once, far from feasible; the hits' rules have
+    failed three times.
     The throw comes first of the two, after PATIENCE pose bounds; the hit after nine times as many
     since the throw's ended, or when no pose bound is left."""
     from lgp_cli.search.mbts import PATIENCE, _pattern
@@ -304,7 +324,7 @@ def test_path_candidates_with_evidence_against_them_wait_for_pose_bounds_the_mor
     throw = goals[("(grasp baxterL blueBall)", "(throw baxterL blueBall)", "(place3 blueBall bucket)")]
     hit = goals[("(grasp baxterL stick)", "(hit stick blueBall)", "(place3 blueBall bucket)")]
     search._path = [(3.0, throw), (1.0, hit)]
-    search._attempts[throw.id] = 1
+    search._attempts[throw.id] = search._far[throw.id] = 1  # out of time, far from feasible
     search._failures[_pattern(hit)] = 3
     levels = ("pose", "sequence", "path")
     assert search._next_task()[1] == ("pose",)

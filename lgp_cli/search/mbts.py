@@ -37,6 +37,10 @@ LOOP_RANK = 2  # a step back to a logic state met earlier on the path (not the o
 # one does (place the box, grasp it again), and on 06 two of three six-action goals have one
 TAKE_HOLD = {"grasp": 2, "graspSlide": 2, "handover": 3}  # rules that only change who holds what, with the
 # number of their leading arguments (grippers, object) that a later decision must name for it to serve
+CLOSE_CALL = 10.0  # a path bound that ran out of time with every violation within this many tolerances was
+# converging: its time-out is no evidence against it, and its retry, resuming where it stopped, comes
+# first (06's six-action path takes 4.7 s of its first 5 s; on a slower host it ran out at 0.0017 and
+# its retry, with one time-out against it, waited behind the rest of the 60 s)
 POSE_BACKLOG = 200  # goal nodes awaiting pose bounds above which symbolic expansion pauses while bounds
 # are being computed: expanding further only adds goals that wait behind these, and the expanding
 # process takes a core from the workers (07: 112 491 nodes made in 11 s, most never bounded)
@@ -129,6 +133,7 @@ class Search:
         self._failures: Counter = Counter()
         self._timeouts: Counter = Counter()
         self._attempts: dict[int, int] = {}  # node id -> path bounds that ran out of time
+        self._far: dict[int, int] = {}  # node id -> of those, the ones that ended far from feasible (CLOSE_CALL)
         self._timed_out: dict[int, Plan] = {}  # node id -> its last path bound, which ran out of time
         self._poses_since_path = 0  # pose bounds applied since the last path bound ended (`_pop_path`)
         self._start = 0.0
@@ -414,8 +419,9 @@ class Search:
     def _pop_path(self, patient: bool = False) -> tuple[Node, tuple[str, ...]] | None:
         """The next path candidate: least evidence against it first, then the cheapest sequence bound
         (those queued without one, whose path task solves that level, after those with one, by pose
-        cost), then the oldest. Evidence: its own time-outs, the failed path bounds among skeletons of
-        the same rules (a wreck counts twice), and their time-outs after the first. So a pattern whose
+        cost), then the oldest. Evidence: its own time-outs that ended far from feasible (CLOSE_CALL),
+        the failed path bounds among skeletons of the same rules (a wreck counts twice), and their
+        time-outs after the first. So a pattern whose
         paths fail, such as a throw that must hit, waits behind patterns not yet tried; a candidate that ran
         out of its short first limit comes back, with three times as long, before a pattern that keeps
         failing gets one more try; and one time-out says little of the rules (a hit's path that needs
@@ -438,7 +444,7 @@ class Search:
 
     def _evidence(self, node: Node) -> int:
         """Evidence against a path candidate (`_pop_path`)."""
-        return self._attempts.get(node.id, 0) + max(self._failures[kind] + max(self._timeouts[kind] - 1, 0)
+        return self._far.get(node.id, 0) + max(self._failures[kind] + max(self._timeouts[kind] - 1, 0)
                                                     for kind in (_pattern(node), *_chains(node)))
 
     def _apply(self, node: Node, levels: tuple[str, ...], plan: Plan) -> None:
@@ -477,6 +483,8 @@ class Search:
             return  # ruled out meanwhile by a learned fact
         if undecided:
             self._attempts[node.id] = self._attempts.get(node.id, 0) + 1  # again, later, longer
+            if max(result.max_eq, result.max_ineq) > CLOSE_CALL * result.tolerance:
+                self._far[node.id] = self._far.get(node.id, 0) + 1
             del self.cache[(node.skeleton(), level)]
             if plan.resume is not None:  # where it stopped: the next attempt continues from there
                 self._timed_out[node.id] = plan
