@@ -40,7 +40,7 @@ TAKE_HOLD = {"grasp": 2, "graspSlide": 2, "handover": 3}  # rules that only chan
 CLOSE_CALL = 10.0  # a path bound that ran out of time with every violation within this many tolerances was
 # converging: its time-out is no evidence against it, and its retry, resuming where it stopped, comes
 # first (06's six-action path takes 4.7 s of its first 5 s; on a slower host it ran out at 0.0017 and
-# its retry, with one time-out against it, waited behind the rest of the 60 s)
+# its retry, with one time-out against it, waited behind other candidates for the rest of the 60 s)
 POSE_BACKLOG = 200  # goal nodes awaiting pose bounds above which symbolic expansion pauses while bounds
 # are being computed: expanding further only adds goals that wait behind these, and the expanding
 # process takes a core from the workers (07: 112 491 nodes made in 11 s, most never bounded)
@@ -421,12 +421,12 @@ class Search:
         (those queued without one, whose path task solves that level, after those with one, by pose
         cost), then the oldest. Evidence: its own time-outs that ended far from feasible (CLOSE_CALL),
         the failed path bounds among skeletons of the same rules (a wreck counts twice), and their
-        time-outs after the first. So a pattern whose
-        paths fail, such as a throw that must hit, waits behind patterns not yet tried; a candidate that ran
-        out of its short first limit comes back, with three times as long, before a pattern that keeps
-        failing gets one more try; and one time-out says little of the rules (a hit's path that needs
-        longer), but a pattern whose candidates keep running out of time yields the path slot (two-sticks:
-        ten 5 s time-outs of struck sticks sliding into the ball held up its attach).
+        time-outs after the first. So a pattern whose paths fail, such as a throw that must hit, waits
+        behind patterns not yet tried; a candidate that ran out of its short first limit comes back,
+        with three times as long, before a pattern that keeps failing gets one more try (first, if it
+        was a close call); and one time-out says little of the rules (a hit's path that needs longer),
+        but a pattern whose candidates keep running out of time yields the path slot (two-sticks: ten
+        5 s time-outs of struck sticks sliding into the ball held up its attach).
 
         `patient`: the best waits while fewer than PATIENCE times its evidence squared pose bounds were
         applied since the last path bound ended (06: a ball struck straight at the bucket, tried
@@ -445,7 +445,7 @@ class Search:
     def _evidence(self, node: Node) -> int:
         """Evidence against a path candidate (`_pop_path`)."""
         return self._far.get(node.id, 0) + max(self._failures[kind] + max(self._timeouts[kind] - 1, 0)
-                                                    for kind in (_pattern(node), *_chains(node)))
+                                               for kind in (_pattern(node), *_chains(node)))
 
     def _apply(self, node: Node, levels: tuple[str, ...], plan: Plan) -> None:
         self.cache[(node.skeleton(), levels[-1])] = plan
