@@ -937,22 +937,14 @@ def test_a_piece_broken_off_falls_from_rest_at_the_keyframe_levels_and_its_landi
     assert drops(world, build_skeleton([s.geometry for s in steps])) == []
 
 
-def test_a_sequence_solution_reports_how_deep_its_penalty_left_shapes_inside_others():
-    """At the sequence level collisions are a penalty. 06's blow that would send the ball from the table
-    into the bucket needs the box under the ball: its sequence solution keeps the box about 7 cm inside
-    the table, and says so (`LevelResult.overlap`, written to plan.json); 05's throw leaves less than
-    3 cm among the pairs its sequence level penalises; the path level, with hard collisions, reports
-    none."""
-
-    def overlaps(problem_file: str, skeleton: str, levels: tuple[str, ...]) -> list[float]:
-        world, steps = world_and_steps(problem_file, skeleton)
-        plan = optimize_skeleton(world, problem_file, "tool_use.g", [str(s.decision) for s in steps],
-                                 [s.geometry for s in steps], levels=levels, options=SolverOptions.as_lgp_solve())
-        assert plan.feasible
-        return [r.overlap for r in plan.levels]
-
-    assert overlaps("problem-06.g", "(grasp baxterL box) (hit box blueBall) (place3 blueBall bucket)",
-                    ("pose", "sequence"))[1] > 0.05
-    pose, sequence, path = overlaps("problem-05.g", "(grasp baxterL blueBall) (throw baxterL blueBall) "
-                                    "(place3 blueBall bucket)", ("pose", "sequence", "path"))
-    assert sequence < 0.03 and path == 0.0 and pose == 0.0
+def test_only_the_level_whose_collisions_are_a_penalty_reports_an_overlap():
+    """`LevelResult.overlap` is the deepest overlap the sequence level's collision penalty left (06's box
+    inside the table: `test_a_sequence_level_that_leaves_a_box_inside_the_table_says_how_deep`). On 05's
+    throw it stays under 3 cm there; the pose level has no collision rows and the path level hard ones:
+    both report none."""
+    world, steps = world_and_steps("problem-05.g", THROW)
+    plan = optimize_skeleton(world, "problem-05.g", "tool_use.g", [str(s.decision) for s in steps],
+                             [s.geometry for s in steps], options=SolverOptions.as_lgp_solve())
+    assert plan.feasible
+    pose, sequence, path = (r.overlap for r in plan.levels)
+    assert sequence < 0.03 and pose == 0.0 and path == 0.0

@@ -309,12 +309,13 @@ def hard_collisions(settings: Settings, level: str) -> bool:
 
 def penalty_overlap(problem: Problem, x: np.ndarray) -> float:
     """The deepest overlap [m] (0 if none) of the pairs whose collision rows are only a penalty (the
-    sequence level's, the pairs it watches): how far the solution still has one shape inside another."""
-    terms = [t for t in problem.terms if isinstance(t, Collisions) and t.kind == "sos" and t.rows]
-    if not terms:
-        return 0.0
-    pk = PathKinematics(problem.layout, x)
-    return max(0.0, max(float(np.max(t.evaluate(pk)[0])) / t.scale - t.margin for t in terms))
+    sequence level's, the pairs it watches): how far the solution still has one shape inside another.
+    Read from the NLP's evaluation at x, which the solve that ended there has cached."""
+    group = problem.nlp.groups["sos"]
+    values = problem.nlp.evaluate(x)["sos"][0]
+    depths = [float(np.max(values[off:off + t.rows])) / t.scale - t.margin
+              for t, off in zip(group.terms, group.offsets) if isinstance(t, Collisions) and t.rows]
+    return max([0.0, *depths])
 
 
 def collisions_missed(world: World, problem: Problem, x: np.ndarray, settings: Settings,
