@@ -948,3 +948,44 @@ def test_only_the_level_whose_collisions_are_a_penalty_reports_an_overlap():
     assert plan.feasible
     pose, sequence, path = (r.overlap for r in plan.levels)
     assert sequence < 0.03 and pose == 0.0 and path == 0.0
+
+
+def test_a_ball_struck_into_a_slide_cannot_be_put_on_the_bucket_above_the_table_and_no_solve_is_run():
+    """06: the ball slides on the table after the blow until place3 puts it on the bucket, 4 cm higher.
+    At that keyframe the ball rests on the bucket, so the slide's height row on the table is 4 cm off
+    whatever the variables are: the level is decided from that row alone, without a solve, and no other
+    start guess can mend it."""
+    world, steps = world_and_steps("problem-06.g", "(grasp baxterL box) (hitSlide box blueBall table1) "
+                                                   "(place3 blueBall bucket)")
+    plan = optimize_skeleton(world, "problem-06.g", "tool_use.g", [str(s.decision) for s in steps],
+                             [s.geometry for s in steps], levels=("pose",), options=SolverOptions.as_lgp_solve())
+    pose = plan.levels[0]
+    assert not pose.feasible and pose.hopeless and pose.iterations == 0 and "no variable moves" in pose.status
+    worst = pose.violations[0]
+    assert (worst.feature, worst.frames) == ("onSurface", ("table1", "blueBall"))
+    assert worst.amount == pytest.approx(0.04, abs=1e-6) and pose.max_eq == pytest.approx(worst.amount)
+
+
+def test_only_constraint_rows_that_no_variable_moves_are_fixed_violations(throw_setup):
+    """`NLP.fixed_violations` names a violated row only when its Jacobian row is zero at x and at a
+    nearby probe and its value stays put there: the throw's rows, violated at the start guess, all move;
+    a row made constant (its term's Jacobian zeroed, its value offset) is named, and with it alone as
+    evidence; below the limit it is not."""
+    world, steps = throw_setup
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "pose", Settings(collisions="off"))
+    nlp, x0 = problem.nlp, problem.layout.x0
+    assert max(nlp.violations(x0)[:2]) > 0.1 and nlp.fixed_violations(x0, 1e-3) is None
+    term = nlp.groups["eq"].terms[0]
+    evaluate = term.evaluate
+
+    def constant(pk):
+        values, blocks = evaluate(pk)
+        return np.full_like(values, 0.3), [(r, c, np.zeros_like(J)) for r, c, J in blocks]
+
+    term.evaluate = constant
+    nlp.forget()
+    max_eq, max_ineq, worst = nlp.fixed_violations(x0, 1e-3)
+    assert max_eq == pytest.approx(0.3 * term.scale) and max_ineq == 0.0
+    assert {v.feature for v in worst} == {term.name} and all(v.amount == pytest.approx(0.3) for v in worst)
+    assert nlp.fixed_violations(x0, 0.5 * term.scale) is None

@@ -20,6 +20,9 @@ from .features import Term
 from .layout import Layout
 from .result import LevelResult, Violation
 
+FIXED_PROBE = 0.05  # [rad, m] spread of the random point `NLP.fixed_violations` checks a row at
+FIXED_ZERO = 1e-9  # a Jacobian row's absolute sum, and a value's change, at most this: zero
+
 
 @dataclass
 class _Group:
@@ -191,7 +194,10 @@ class NLP:
         return keys
 
     # -- reporting -----------------------------------------------------------------------
-    def violations(self, x: np.ndarray, top: int = 5) -> tuple[float, float, list[Violation]]:
+    def violations(self, x: np.ndarray, top: int = 5, rows: dict | None = None
+                   ) -> tuple[float, float, list[Violation]]:
+        """The largest violation of each kind and the worst `top` violated row groups; `rows`: per kind,
+        a mask of the rows to consider (all by default)."""
         ev = self.evaluate(x)
         found: list[Violation] = []
         worst = {}
@@ -199,6 +205,8 @@ class NLP:
             group = self.groups[kind]
             values = ev[kind][0]
             amount = np.abs(values) if kind == "eq" else np.maximum(values, 0.0)
+            if rows is not None:
+                amount = np.where(rows[kind], amount, 0.0)
             worst[kind] = float(amount.max(initial=0.0))
             for term, off in zip(group.terms, group.offsets):
                 for frames, first, end in term.row_groups():
@@ -208,6 +216,39 @@ class NLP:
                         found.append(Violation(term.name, frames, int(term.slices[first + i]), float(part[i])))
         found.sort(key=lambda v: -v.amount)
         return worst["eq"], worst["ineq"], found[:top]
+
+    def fixed_violations(self, x: np.ndarray, limit: float, top: int = 5
+                         ) -> tuple[float, float, list[Violation]] | None:
+        """Constraint rows violated by more than `limit` at x that no variable moves: a zero Jacobian
+        row there and at a random nearby point, where the value is the same (`violations` of those rows alone,
+        None if there is none). No solve can meet them
+        (06: a ball struck into a slide on the table, then put on the bucket 4 cm higher: the slide's
+        height row at the landing is 4 cm off whatever the arms do)."""
+        suspects = self._still_rows(x, limit)
+        if not any(mask.any() for mask in suspects.values()):
+            return None
+        values = {kind: self.evaluate(x)[kind][0].copy() for kind in suspects}
+        rng = np.random.default_rng(0)  # a fixed probe: the verdict is deterministic
+        probe = np.clip(x + FIXED_PROBE * rng.standard_normal(self.n), self.layout.lb, self.layout.ub)
+        still = self._still_rows(probe, limit)
+        moved = self.evaluate(probe)
+        fixed = {kind: suspects[kind] & still[kind] & (np.abs(moved[kind][0] - values[kind]) <= FIXED_ZERO)
+                 for kind in suspects}
+        if not any(mask.any() for mask in fixed.values()):
+            return None
+        return self.violations(x, top, rows=fixed)
+
+    def _still_rows(self, x: np.ndarray, limit: float) -> dict:
+        """Per constraint kind, the rows violated by more than `limit` at x whose Jacobian row is zero."""
+        ev = self.evaluate(x)
+        out = {}
+        for kind in ("eq", "ineq"):
+            group = self.groups[kind]
+            values, data = ev[kind]
+            amount = np.abs(values) if kind == "eq" else values
+            slope = np.bincount(group.rows, weights=np.abs(data), minlength=group.m)
+            out[kind] = (amount > limit) & (slope <= FIXED_ZERO)
+        return out
 
     def __repr__(self) -> str:
         return f"NLP({self.n} variables, {self.groups['sos'].m} cost rows, {self.m_eq} eq, {self.m_ineq} ineq)"
@@ -279,13 +320,20 @@ def solve_nlp(nlp: NLP, level: str, x0: np.ndarray, options: SolverOptions,
               warm: Multipliers | None = None) -> tuple[np.ndarray, LevelResult, Multipliers]:
     """Augmented-Lagrangian Gauss–Newton from x0 (robust; `warm` continues from an earlier solve's
     multipliers), then an IPOPT polish kept only when it stays feasible and lowers the cost.
-    Infeasibility is a result (LevelResult.feasible False). Returns the AuLa multipliers as well."""
+    Infeasibility is a result (LevelResult.feasible False), decided without a solve when a violated row
+    is one no variable moves (`NLP.fixed_violations`). Returns the AuLa multipliers as well."""
     from .aula import AulaOptions, solve_aula
 
     keyframe = level != "path"
     aim = options.bound_tolerance if options.bound_tolerance and keyframe else options.tolerance
     accept = max(aim, options.bound_accept or 0.0) if keyframe else aim
     tuned = KEYFRAME_AULA if keyframe else PATH_AULA
+    x0 = np.clip(x0, nlp.layout.lb, nlp.layout.ub)
+    fixed = nlp.fixed_violations(x0, accept)
+    if fixed is not None:  # decided without a solve, by these rows alone
+        max_eq, max_ineq, worst = fixed
+        return x0, LevelResult(level, False, "a constraint no variable moves (no solve)", nlp.objective(x0), max_eq,
+                               max_ineq, 0, 0.0, accept, nlp.n, tuple(worst), hopeless=True), None
     first = solve_aula(nlp, x0, AulaOptions(tolerance=aim * 0.1, max_seconds=options.max_seconds, **tuned), warm)
     max_eq, max_ineq, worst = nlp.violations(first.x)
     feasible = max_eq <= accept and max_ineq <= accept
