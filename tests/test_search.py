@@ -7,6 +7,7 @@ from collections import deque
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 from click.testing import CliRunner
 from conftest import DOMAINS, SCENES
 
@@ -244,6 +245,7 @@ def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_r
     rules, unlike a failure (`test_path_candidates_of_rules_whose_paths_failed_wait...`). Its retry
     gets the attempt that ran out as `earlier`, to resume it."""
     from lgp_cli.optim.result import Plan
+    from lgp_cli.optim.solve import PathResume
 
     search, hit_right, hit_left, throw = _p05_hits_and_throw()
     search._path = [(3.0, throw), (2.0, hit_left), (1.0, hit_right)]
@@ -251,30 +253,43 @@ def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_r
     assert search._pop_path() == (hit_right, levels)
     ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
     late = LevelResult("path", False, "time limit", 9.0, 0.2, 0.0, 100, 5.0, 1e-3, timed_out=True)
-    stopped = Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late], resume="where it stopped")
+    where = PathResume(0, np.zeros(3), None, frozenset(), seconds=5.0, violation=0.2)
+    stopped = Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late], resume=where)
     search._apply(hit_right, levels, stopped)
     assert not hit_right.infeasible and search.stats.retried == 1
     assert search._earlier(hit_right, levels) is stopped  # the retry resumes it
     assert [search._pop_path() for _ in range(3)] == [(hit_left, levels), (throw, levels), (hit_right, levels)]
 
 
-def test_a_path_that_ran_out_of_time_nearly_feasible_is_tried_again_first():
-    """A time-out with every violation within CLOSE_CALL tolerances was converging: it is no evidence
-    against the candidate, whose retry (three times as long, resuming) comes before the untried ones;
-    one that ran out far from feasible waits behind them."""
+def test_a_path_that_ran_out_of_time_nearly_feasible_or_barely_tried_is_tried_again_first():
+    """A time-out with every violation within CLOSE_CALL tolerances was converging, and one whose second
+    start guess ran less than BARELY_TRIED of the limit (the first failed in the rest) was barely tried:
+    neither is evidence against the candidate, whose retry (three times as long, resuming) comes before
+    the untried ones; one that ran out far from feasible after a fair trial waits behind them. The
+    violation that counts is the running guess's (`PathResume.violation`), not the failed first one's
+    the level reports."""
     from lgp_cli.optim.result import Plan
-    from lgp_cli.search.mbts import CLOSE_CALL
+    from lgp_cli.optim.solve import PathResume
+    from lgp_cli.search.mbts import BARELY_TRIED, CLOSE_CALL
 
     levels = ("pose", "sequence", "path")
     ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
-    for amount, first in ((0.5 * CLOSE_CALL * 1e-3, True), (2 * CLOSE_CALL * 1e-3, False)):
+    close, far = 0.5 * CLOSE_CALL * 1e-3, 2 * CLOSE_CALL * 1e-3
+    limit = SearchOptions().path_budget
+    barely, fair = 0.5 * BARELY_TRIED * limit, 1.5 * BARELY_TRIED * limit
+    cases = [(close, None, True), (far, None, False), (far, PathResume(1, np.zeros(3), None, frozenset(), fair, close),
+                                                       True),
+             (far, PathResume(1, np.zeros(3), None, frozenset(), barely, far), True),
+             (close, PathResume(1, np.zeros(3), None, frozenset(), fair, far), False)]
+    for amount, resume, first in cases:
         search, hit_right, hit_left, throw = _p05_hits_and_throw()
         search._path = [(3.0, throw), (2.0, hit_left), (1.0, hit_right)]
         assert search._pop_path() == (hit_right, levels)
         late = LevelResult("path", False, "time limit", 9.0, amount, 0.0, 100, 5.0, 1e-3, timed_out=True)
-        search._apply(hit_right, levels, Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late]))
+        search._apply(hit_right, levels, Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late],
+                                              resume=resume))
         assert search._solver_for(hit_right, levels).max_seconds == 3 * search.options.path_budget
-        assert (search._pop_path() == (hit_right, levels)) is first
+        assert (search._pop_path() == (hit_right, levels)) is first, (amount, resume)
 
 
 def test_a_path_bound_waits_while_a_sequence_bound_that_may_rank_cheaper_is_computed():

@@ -204,12 +204,16 @@ MIN_SECONDS = 0.5  # a path level's time left below which a further attempt is n
 class PathResume:
     """Where a path level ran out of time, for a retry with more time to continue instead of replaying
     the same iterates: the start guess it was on (0: tools as the sequence level grasped them, 1: held
-    as at home), its solution so far, multipliers and penalty, and the collision pairs it watched."""
+    as at home), its solution so far, multipliers and penalty, the collision pairs it watched, and how
+    far that guess got: the seconds it ran in this attempt (a second guess may have had only what the
+    first left) and its largest violation when the time ran out."""
 
     guess: int
     x: np.ndarray
     multipliers: Multipliers
     keep: frozenset
+    seconds: float = 0.0
+    violation: float = np.inf
 
     def __repr__(self) -> str:
         return f"PathResume(guess {self.guess}, {len(self.x)} variables, mu={self.multipliers.mu:g})"
@@ -273,10 +277,11 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
         # penalty, and so starts where the pose level's constraints hold instead of trading them for costs
         warm = plan.multipliers.get("pose") if level == "sequence" else None
         if level == "path":
-            problem, x, result, multipliers, guess = _solve_path(world, entries, names, settings, options, prev,
-                                                                 budget, earlier.resume if earlier else None)
+            problem, x, result, multipliers, guess, running = _solve_path(
+                world, entries, names, settings, options, prev, budget, earlier.resume if earlier else None)
             if result.timed_out and multipliers is not None:
-                plan.resume = PathResume(guess, x, multipliers, frozenset(problem.watched))
+                plan.resume = PathResume(guess, x, multipliers, frozenset(problem.watched), running.seconds,
+                                         max(running.max_eq, running.max_ineq))
         else:
             start_guess = None if prev is None else partial(transfer, *prev)
             problem, x, result, multipliers = _solve_level(world, entries, names, level, settings, options,
@@ -298,30 +303,29 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
 
 def _solve_path(world: World, entries: list[SkeletonEntry], names: list[str], settings: Settings,
                 options: SolverOptions, prev, budget, resume: PathResume | None
-                ) -> tuple[Problem, np.ndarray, LevelResult, Multipliers, int]:
+                ) -> tuple[Problem, np.ndarray, LevelResult, Multipliers, int, LevelResult]:
     """The path level from the first start guess (`transfer`: tools as the coarser level `prev`
     grasped them) and, if that fails, the second (tools held as the grasp holds them at home);
     `resume` continues an attempt that ran out of time, on its guess and rows. Returns the problem,
-    solution, result and multipliers reported, and the guess whose solve they come from."""
+    solution, result and multipliers reported, the guess whose solve they come from, and that guess's
+    own result (a second guess that ran out of time is reported with the first one's violations)."""
     guesses = [None] if prev is None else [partial(transfer, *prev), partial(transfer, *prev, held_as_at_home=True)]
     k = 0 if resume is None else resume.guess
     resumed = {} if resume is None else {"warm": resume.multipliers, "keep": resume.keep, "x0": resume.x}
     problem, x, result, multipliers = _solve_level(world, entries, names, "path", settings, options, guesses[k],
                                                    budget, **resumed)
     if k + 1 == len(guesses) or result.feasible or result.timed_out or result.hopeless:
-        return problem, x, result, multipliers, k
+        return problem, x, result, multipliers, k, result
     problem2, x2, result2, multipliers2 = _solve_level(world, entries, names, "path", settings, options,
                                                        guesses[k + 1], budget)
     iterations = result.iterations + result2.iterations
     if result2.feasible:
-        problem, x, multipliers = problem2, x2, multipliers2
-        result = replace(result2, status=result2.status + ", from the second start guess")
-        k += 1
-    elif result2.timed_out:  # the time ran out before the second guess was solved: undecided
-        problem, x, multipliers = problem2, x2, multipliers2
+        return problem2, x2, replace(result2, status=result2.status + ", from the second start guess",
+                                     iterations=iterations), multipliers2, k + 1, result2
+    if result2.timed_out:  # the time ran out before the second guess was solved: undecided
         result = replace(result, timed_out=True, status=result.status + "; no time left for the second start guess")
-        k += 1
-    return problem, x, replace(result, iterations=iterations), multipliers, k
+        return problem2, x2, replace(result, iterations=iterations), multipliers2, k + 1, result2
+    return problem, x, replace(result, iterations=iterations), multipliers, k, result
 
 
 def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], level: str, settings: Settings,

@@ -41,6 +41,9 @@ CLOSE_CALL = 10.0  # a path bound that ran out of time with every violation with
 # converging: its time-out is no evidence against it, and its retry, resuming where it stopped, comes
 # first (06's six-action path takes 4.7 s of its first 5 s; on a slower host it ran out at 0.0017 and
 # its retry, with one time-out against it, waited behind other candidates for the rest of the 60 s)
+BARELY_TRIED = 0.5  # a path bound's second start guess that ran out of time after less than this part of the
+# bound's limit (the first guess failed in the rest) was barely tried: no evidence either (two-sticks' attach:
+# its first guess fails after 2 s of the 5, the second needs 9 s)
 POSE_BACKLOG = 200  # goal nodes awaiting pose bounds above which symbolic expansion pauses while bounds
 # are being computed: expanding further only adds goals that wait behind these, and the expanding
 # process takes a core from the workers (07: 112 491 nodes made in 11 s, most never bounded)
@@ -482,9 +485,9 @@ class Search:
         if node.infeasible:
             return  # ruled out meanwhile by a learned fact
         if undecided:
-            self._attempts[node.id] = self._attempts.get(node.id, 0) + 1  # again, later, longer
-            if max(result.max_eq, result.max_ineq) > CLOSE_CALL * result.tolerance:
+            if not _said_nothing(plan, self._solver_for(node, levels).max_seconds):
                 self._far[node.id] = self._far.get(node.id, 0) + 1
+            self._attempts[node.id] = self._attempts.get(node.id, 0) + 1  # again, later, longer
             del self.cache[(node.skeleton(), level)]
             if plan.resume is not None:  # where it stopped: the next attempt continues from there
                 self._timed_out[node.id] = plan
@@ -609,6 +612,16 @@ def _ends_flight(flying: set[str], decision: Decision) -> bool:
 def _reason(result: LevelResult) -> str:
     """Why a bound ruled a node out: its level and worst violation, e.g. 'pose: touch(...) at slice 2: 0.05'."""
     return f"{result.level}: " + (str(result.violations[0]) if result.violations else result.status)
+
+
+def _said_nothing(plan: Plan, limit: float) -> bool:
+    """Whether a path bound that ran out of its `limit` seconds is no evidence against its candidate:
+    the start guess it was on was converging (every violation within CLOSE_CALL tolerances) or barely
+    tried (it ran less than BARELY_TRIED of the limit, the first guess having failed in the rest)."""
+    resume, result = plan.resume, plan.levels[-1]
+    if resume is None:
+        return max(result.max_eq, result.max_ineq) <= CLOSE_CALL * result.tolerance
+    return resume.violation <= CLOSE_CALL * result.tolerance or resume.seconds < BARELY_TRIED * limit
 
 
 def _pattern(node: Node) -> tuple[str, ...]:
