@@ -264,28 +264,58 @@ def test_push_terms_match_finite_differences(push_path, kind: str):
         assert_jacobian_matches_finite_differences(lambda y, t=term: _term_dense(t, layout, y), x, term, tol)
 
 
-def test_collision_broad_phase_is_a_lower_bound_with_an_exact_jacobian(push_path):
+class _Counted:
+    """A DistanceQuery that counts its calls."""
+
+    def __init__(self, query) -> None:
+        self.query, self.calls = query, 0
+
+    def relative(self, R, p):
+        self.calls += 1
+        return self.query.relative(R, p)
+
+
+def _coal_calls(term, evaluate):
+    """How many coal queries `evaluate()` makes through `term`, and what it returned."""
+    queries = term.queries
+    term.queries = [_Counted(q) for q in queries]
+    try:
+        out = evaluate()
+        return sum(q.calls for q in term.queries), out
+    finally:
+        term.queries = queries
+
+
+def test_collision_rows_are_coals_distance_clamped_at_the_broad_phase_with_its_exact_jacobian(push_path):
+    """margin − min(d, broad): within the broad phase coal's signed distance, with a Jacobian that matches
+    finite differences; beyond it `broad`, without a gradient, whether the row skipped coal or not."""
     from lgp_cli.optim.evaluation import PathKinematics
     from lgp_cli.optim.features import Collisions
 
     layout = push_path.layout
     (term,) = [t for t in push_path.terms if isinstance(t, Collisions)]
+    broad = term.broad
     x = layout.x0 + 0.002 * np.random.default_rng(7).standard_normal(layout.n)
-    exact = term.values(PathKinematics(layout, x))  # margin − d with the default broad phase
-    term.broad = -np.inf  # every row from the bounding spheres
+    clamped, J = _term_dense(term, layout, x)  # the problem's queries stop at 1e-6 m: an elbow's cylinder
+    # against its forearm's mesh, 2 mm apart, is off by 1.6e-4 of the largest entry
+    assert_jacobian_matches_finite_differences(lambda y: _term_dense(term, layout, y), x, term, 1e-3)
+    term.broad = np.inf  # every row through coal
+    term._plans.clear()
     try:
-        spheres, _ = _term_dense(term, layout, x)
-        assert np.all(spheres >= exact - 1e-9)  # the sphere gap never exceeds the distance: conservative
-        assert_jacobian_matches_finite_differences(lambda y: _term_dense(term, layout, y), x, term)
+        exact = term.values(PathKinematics(layout, x))
+        assert np.allclose(clamped, np.maximum(exact, term.margin - broad), atol=1e-9)
+        beyond = exact < term.margin - broad
+        assert beyond.any() and (~beyond).any() and not J[beyond].any() and J[~beyond].any(axis=1).all()
     finally:
-        term.broad = 0.05
+        term.broad = broad
         term._plans.clear()
 
 
-def test_rows_the_bounding_boxes_skip_are_inactive_lower_bounds_and_leave_a_penalty_unchanged(push_path):
-    """Above a wide table bounding spheres overlap, so the box gap decides which rows skip coal. A
-    skipped row reports `broad` as its distance: no more than coal's, beyond the margin, no gradient.
-    With a penalty (broad = its margin) every row is then exactly what coal's distance gives."""
+def test_rows_a_lower_bound_puts_beyond_the_broad_phase_skip_coal_and_change_nothing(push_path):
+    """Above a wide table bounding spheres overlap, so the boxes' gap decides which rows skip coal; after
+    a small step, what coal found at the last point less how far each pose moved skips most of the
+    rows beyond the broad phase that were asked. Either way the values are those of every row through coal, clamped at `broad`: no more than
+    coal's distance (conservative), beyond the margin (inactive), whichever rows skipped."""
     from lgp_cli.optim.evaluation import PathKinematics
     from lgp_cli.optim.features import Collisions
 
@@ -293,25 +323,26 @@ def test_rows_the_bounding_boxes_skip_are_inactive_lower_bounds_and_leave_a_pena
     (term,) = [t for t in push_path.terms if isinstance(t, Collisions)]
     boxes = term.boxes
     x = layout.x0 + 0.05 * np.random.default_rng(7).standard_normal(layout.n)  # the stick lifted off the table
-    pk = PathKinematics(layout, x)
+    step = x + 1e-4 * np.random.default_rng(8).standard_normal(layout.n)
     try:
-        with_boxes, blocks = term.evaluate(pk)
+        term._plans.clear()
+        with_boxes, values = _coal_calls(term, lambda: term.values(PathKinematics(layout, x)))
+        again, after_step = _coal_calls(term, lambda: term.values(PathKinematics(layout, step)))
         term.boxes = boxes[:0]
-        exact = term.values(pk)  # margin − d: coal wherever the spheres are within `broad`
-        skipped = with_boxes != exact
-        assert skipped.any()
-        assert np.all(with_boxes[skipped] >= exact[skipped] - 1e-12)  # conservative
-        assert np.all(with_boxes[skipped] < 0)  # inactive: farther apart than the margin
-        assert not any(J[np.isin(rows, np.nonzero(skipped)[0])].any() for rows, _, J in blocks)  # no gradient
-        term.kind, term.margin = "sos", term.broad  # a penalty whose margin is its broad phase
-        penalty_exact = term.values(pk)
-        term.boxes = boxes
-        assert np.array_equal(term.values(pk), penalty_exact)
+        term._plans.clear()
+        spheres_only, same = _coal_calls(term, lambda: term.values(PathKinematics(layout, x)))
+        term._plans.clear()
+        _, fresh = _coal_calls(term, lambda: term.values(PathKinematics(layout, step)))
+        close = int(np.sum(values > term.margin - term.broad))  # rows within the broad phase: coal each time
+        assert with_boxes < spheres_only and close <= again < close + (with_boxes - close) / 4
+        assert np.array_equal(values, same) and np.array_equal(after_step, fresh)
+        assert np.all(values >= term.margin - term.broad)
     finally:
-        term.boxes, term.kind, term.margin = boxes, "ineq", 0.002
+        term.boxes = boxes
+        term._plans.clear()
 
 
-@pytest.mark.parametrize("broad", [0.05, -np.inf])
+@pytest.mark.parametrize("broad", [0.05, np.inf])
 def test_midpoint_collisions_match_finite_differences_across_switches(push_path, broad: float):
     from lgp_cli.optim.features import MidpointCollisions
 
@@ -321,12 +352,11 @@ def test_midpoint_collisions_match_finite_differences_across_switches(push_path,
     switches = {s for s in range(layout.grid.T - 1) if layout.tree_of[s] != layout.tree_of[s + 1]}
     assert -1 in firsts and firsts & switches  # the start interval and one across a switch are covered
     x = layout.x0 + 0.002 * np.random.default_rng(11).standard_normal(layout.n)
-    term.broad = broad
-    try:
-        tol = 1e-6 if broad < 0 else 1e-4  # coal's witness points converge to 1e-6 here
-        assert_jacobian_matches_finite_differences(lambda y: _term_dense(term, layout, y), x, term, tol)
+    before, term.broad = term.broad, broad
+    try:  # coal's witness points converge to 1e-6 here
+        assert_jacobian_matches_finite_differences(lambda y: _term_dense(term, layout, y), x, term, 1e-4)
     finally:
-        term.broad = 0.05
+        term.broad = before
         term._plans.clear()
 
 
@@ -348,7 +378,7 @@ def test_midpoint_rows_are_the_pair_distance_at_the_averaged_configuration(push_
             j = layout.tree_of[s]
             kin = forward(layout.trees[j].model, 0.5 * (x[layout.slice_columns(s)] + x[layout.slice_columns(s + 1)]))
             d = query(kin.rotation(a)[0], kin.position(a)[0], kin.rotation(b)[0], kin.position(b)[0]).distance
-            assert values[row] >= term.margin - d - 1e-9  # the sphere gap is a lower bound of d
+            assert values[row] >= term.margin - d - 1e-9  # d clamped at `broad`: conservative
             if d <= term.broad:
                 assert abs(values[row] - (term.margin - d)) <= 1e-6
             row += 1

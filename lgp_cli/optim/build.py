@@ -52,8 +52,8 @@ ABOVE_MARGIN = 0.01  # [m]
 PENALTY_MARGIN = 0.02  # [m]
 PENALTY_SCALE = 10.0  # sqrt of the sequence level's collision penalty weight
 HARD_MARGIN = 0.002  # [m]
-BROAD_PHASE = 0.01  # [m] collision rows whose bounding spheres or boxes are this far apart skip the exact query
-# (a lower bound of the distance above the margin: an inactive row, exact as long as it stays above the margin)
+BROAD_PHASE = 0.01  # [m] hard collision rows farther apart are this far, without a gradient (inactive: above the
+# margin), and skip coal when a lower bound shows it (bounding spheres, boxes, the last query less the motion since)
 OVERLAP_WEIGHT = 100.0  # attach quality: 4 cm off centre costs 0.16, against homing's 1e-2 per rad²
 PRUNE_DISTANCE = 0.15  # [m] pairs farther apart than this at every slice of the start guess are left out
 

@@ -549,46 +549,70 @@ class ImpulseSign(Term):
 
 # --------------------------------------------------------------------------- collisions
 
-def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: np.ndarray, ia: np.ndarray, ib: np.ndarray
-               ) -> tuple[np.ndarray, np.ndarray]:
-    """margin − d (k,) of pairs p at rows r of `kin`, and d(margin − d)/dq (k, n) w.r.t. kin's
-    configuration; `frames`: the indices in kin's model of the frames that ia and ib point into."""
+@dataclass
+class _Seen:
+    """What coal last found for each row of one collision term in one mode tree: the distance (−inf
+    before any query) at b's pose (R, p) relative to a, so that a later row whose pose moved less than
+    that distance's excess over `broad` skips the query (`_pair_gaps`)."""
+
+    distance: np.ndarray  # (k,)
+    R: np.ndarray  # (k, 3, 3)
+    p: np.ndarray  # (k, 3)
+
+    @classmethod
+    def empty(cls, k: int) -> _Seen:
+        return cls(np.full(k, -np.inf), np.tile(np.eye(3), (k, 1, 1)), np.zeros((k, 3)))
+
+
+def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: np.ndarray, ia: np.ndarray, ib: np.ndarray,
+               seen: _Seen) -> tuple[np.ndarray, np.ndarray]:
+    """margin − min(d, broad) (k,) of pairs p at rows r of `kin`, and its Jacobian (k, n) w.r.t. kin's
+    configuration (zero where d >= broad); `frames`: the indices in kin's model of the frames that ia and
+    ib point into; `seen`: coal's last results for these rows, updated.
+
+    A row skips coal when a lower bound of its distance is beyond `broad`: its bounding spheres' gap,
+    its bounding boxes' (`box_gaps`, far tighter above a wide table), or the last distance coal found
+    less how far b's points can have moved relative to a since (|Δp| + 2 sin(θ/2)·ρ_b, θ the relative
+    rotation's change, ρ_b the reach of b's points from its frame: 1-Lipschitz). Every such row is
+    `broad`, as a queried row beyond it is: the values do not depend on which rows were skipped."""
     poses = kin.frame_poses(frames)  # (K, S_j, 3, 4)
     Ra, Rb, Pa, Pb = poses[ia, r, :, :3], poses[ib, r, :, :3], poses[ia, r, :, 3], poses[ib, r, :, 3]
     sa, sb = term.spheres[p, 0], term.spheres[p, 1]  # (k, 4)
-    pa = Pa + np.einsum("kij,kj->ki", Ra, sa[:, :3])
-    pb = Pb + np.einsum("kij,kj->ki", Rb, sb[:, :3])
-    diff = pb - pa
-    length = np.sqrt(np.einsum("ki,ki->k", diff, diff))
-    dist = length - sa[:, 3] - sb[:, 3]
-    normal = diff / np.maximum(length, 1e-12)[:, None]
-    near = np.nonzero(dist <= term.broad)[0]
-    graded = np.ones(len(dist), dtype=bool)  # rows with a gradient
-    if len(near) and len(term.boxes):  # bounding boxes next: far tighter than spheres above a wide table
+    centres = Pb + np.einsum("kij,kj->ki", Rb, sb[:, :3]) - Pa - np.einsum("kij,kj->ki", Ra, sa[:, :3])
+    dist = np.full(len(r), term.broad)
+    near = np.nonzero(np.sqrt(np.einsum("ki,ki->k", centres, centres)) - sa[:, 3] - sb[:, 3] <= term.broad)[0]
+    if len(near) and len(term.boxes):
         boxes = term.boxes[p[near]]
-        gap = box_gaps(Ra[near], Pa[near], boxes[:, 0], Rb[near], Pb[near], boxes[:, 1])
-        clear = gap > term.broad
-        dist[near[clear]] = term.broad  # at least this far apart: an inactive row, without a gradient
-        graded[near[clear]] = False
-        near = near[~clear]
+        near = near[box_gaps(Ra[near], Pa[near], boxes[:, 0], Rb[near], Pb[near], boxes[:, 1]) <= term.broad]
     if len(near):
         Rn = Ra[near]
         R_rel = np.einsum("kji,kjl->kil", Rn, Rb[near])  # b's pose in a's coordinates
         p_rel = np.einsum("kji,kj->ki", Rn, Pb[near] - Pa[near])
-        queries = term.queries
-        found = [queries[q].relative(R_j, p_j) for q, R_j, p_j in zip(p[near].tolist(), R_rel, p_rel)]
-        dist[near] = [d for d, _, _ in found]
-        local = np.array([(w, n) for _, w, n in found])  # a's witness point and the normal, in a's coordinates
-        world = np.einsum("kij,kwj->kwi", Rn, local)
-        pa[near] = Pa[near] + world[:, 0]
-        normal[near] = world[:, 1]
-        pb[near] = pa[near] + dist[near, None] * normal[near]
-    J = np.zeros((len(dist), kin.model.n_vars))
-    g = np.nonzero(graded)[0]
-    both = kin.point_jacobian_along(np.concatenate((frames[ib[g]], frames[ia[g]])), np.concatenate((r[g], r[g])),
-                                    np.concatenate((pb[g], pa[g])), np.concatenate((normal[g], normal[g])))
-    J[g] = both[:len(g)] - both[len(g):]
-    return term.margin - dist, -J  # d distance = n·(J_b(p_b) − J_a(p_a)), through witness points or sphere centres
+        turn = np.sqrt(np.maximum(3.0 - np.einsum("kij,kij->k", seen.R[near], R_rel), 0.0))  # 2 sin(θ/2)
+        reach = np.linalg.norm(sb[near, :3], axis=1) + sb[near, 3]
+        moved = np.linalg.norm(p_rel - seen.p[near], axis=1) + turn * reach
+        ask = seen.distance[near] - moved <= term.broad
+        near, R_rel, p_rel = near[ask], R_rel[ask], p_rel[ask]
+    if not len(near):
+        return term.margin - dist, np.zeros((len(r), kin.model.n_vars))
+    queries = term.queries
+    found = [queries[q].relative(R_j, p_j) for q, R_j, p_j in zip(p[near].tolist(), R_rel, p_rel)]
+    d = np.array([f[0] for f in found])
+    seen.distance[near], seen.R[near], seen.p[near] = d, R_rel, p_rel
+    close = d < term.broad
+    near, d = near[close], d[close]
+    dist[near] = d
+    local = np.array([(w, n) for (_, w, n), c in zip(found, close) if c]).reshape(-1, 2, 3)  # a's witness point
+    # and the normal, in a's coordinates
+    world = np.einsum("kij,kwj->kwi", Ra[near], local)
+    pa = Pa[near] + world[:, 0]
+    normal = world[:, 1]
+    pb = pa + d[:, None] * normal
+    both = kin.point_jacobian_along(np.concatenate((frames[ib[near]], frames[ia[near]])), np.concatenate((r[near],
+                                    r[near])), np.concatenate((pb, pa)), np.concatenate((normal, normal)))
+    J = np.zeros((len(r), kin.model.n_vars))
+    J[near] = both[:len(near)] - both[len(near):]
+    return term.margin - dist, -J  # d distance = n·(J_b(p_b) − J_a(p_a)), through the witness points
 
 
 @dataclass(repr=False)
@@ -596,14 +620,12 @@ class Collisions(Term):
     """Every watched collision pair at its slices in one term, evaluated in one batch per mode tree.
 
     Rows (pair-major, `pair_slices[p]` for pair p): hard (kind "ineq") margin − d <= 0, or penalty
-    (kind "sos") max(0, margin − d). Broad phase: a row whose bounding spheres (centre in the frame's
-    coordinates, radius) are more than `broad` [m] apart takes the sphere gap |c_b − c_a| − r_a − r_b as
-    its distance, a lower bound of the true one (so conservative), with that gap's exact Jacobian, and
-    skips coal; else a row whose bounding boxes (`boxes`, `kin.distance.box_gaps`) are more than `broad`
-    apart takes `broad` as its distance, also a lower bound, without a gradient. `broad` must be at
-    least the margin, so that such rows are inactive (a penalty's rows are then exactly zero, as with
-    coal's distance). Other rows: one coal query
-    each, Jacobian n·(J_b(p_b) − J_a(p_a)) through the witness points."""
+    (kind "sos") max(0, margin − d), with d coal's signed distance clamped at `broad` [m]: a row farther
+    apart is `broad`, without a gradient, and skips coal when a lower bound shows it (its bounding
+    spheres, centre in the frame's coordinates and radius, or boxes, or coal's last distance less how
+    far the pose moved since: `_pair_gaps`). `broad` must be at least the margin, so that such rows are
+    inactive (a penalty's rows are then exactly zero, as with coal's distance). Other rows: one coal
+    query each, Jacobian n·(J_b(p_b) − J_a(p_a)) through the witness points."""
 
     pairs: list = field(default_factory=list)  # [(frame a, frame b)]
     pair_slices: list = field(default_factory=list)  # per pair, its slices
@@ -620,7 +642,7 @@ class Collisions(Term):
 
     def _plan(self, pk: PathKinematics) -> list:
         """Per tree j: (j, rows (k,), pairs (k,), rows in the tree (k,), frame indices (K,), a and b in
-        them (k,))."""
+        them (k,), what coal found at these rows (`_Seen`))."""
         key = id(pk.layout)
         plan = self._plans.get(key)
         if plan is None:
@@ -636,7 +658,7 @@ class Collisions(Term):
                 ia = np.array([at[self.pairs[q][0]] for q in p])
                 ib = np.array([at[self.pairs[q][1]] for q in p])
                 plan.append((int(j), rows, p, s[rows] - pk.layout.trees[j].first,
-                             pk.layout.trees[j].model.frame_index(used), ia, ib))
+                             pk.layout.trees[j].model.frame_index(used), ia, ib, _Seen.empty(len(rows))))
             self._plans = {key: plan}
         return plan
 
@@ -644,8 +666,8 @@ class Collisions(Term):
         gap = np.empty(self.rows)  # margin − d
         blocks: list[Block] = []
         penalty = self.kind == "sos"
-        for j, rows, p, r, frames, ia, ib in self._plan(pk):
-            g, J = _pair_gaps(self, pk.kins[j], r, p, frames, ia, ib)
+        for j, rows, p, r, frames, ia, ib, seen in self._plan(pk):
+            g, J = _pair_gaps(self, pk.kins[j], r, p, frames, ia, ib, seen)
             gap[rows] = g
             weight = np.where(g > 0, self.scale, 0.0) if penalty else np.full(len(g), self.scale)
             blocks.append((rows, pk.layout.index[j][r], weight[:, None] * J))
@@ -684,8 +706,8 @@ class MidpointCollisions(Term):
 
     def _plan(self, pk: PathKinematics) -> list:
         """Per tree j of slice s: (j, rows, pairs, midpoints (k,), their rows in `pk.midpoints(j)` (k,),
-        frame indices, ia, ib, start columns (M, n_j), end columns (M, n_j), start weights (M,)) with midpoint m
-        between start and end columns."""
+        frame indices, ia, ib, start columns (M, n_j), end columns (M, n_j), start weights (M,), what coal
+        found at these rows (`_Seen`)) with midpoint m between start and end columns."""
         key = id(pk.layout)
         plan = self._plans.get(key)
         if plan is None:
@@ -712,15 +734,15 @@ class MidpointCollisions(Term):
                 m = np.array([at_mid[s] for s in first[rows]])
                 at_row = np.array([layout.batches[j].mid_row[s] for s in first[rows]])  # in `pk.midpoints(j)`
                 plan.append((int(j), rows, p, m, at_row, layout.trees[j].model.frame_index(used), ia, ib, np.array(ca),
-                             np.array(cb), np.array(wa)))
+                             np.array(cb), np.array(wa), _Seen.empty(len(rows))))
             self._plans = {key: plan}
         return plan
 
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         gap = np.empty(self.rows)
         blocks: list[Block] = []
-        for j, rows, p, m, at_row, frames, ia, ib, ca, cb, wa in self._plan(pk):
-            g, J = _pair_gaps(self, pk.midpoints(j), at_row, p, frames, ia, ib)
+        for j, rows, p, m, at_row, frames, ia, ib, ca, cb, wa, seen in self._plan(pk):
+            g, J = _pair_gaps(self, pk.midpoints(j), at_row, p, frames, ia, ib, seen)
             gap[rows] = g
             half = 0.5 * self.scale * J
             blocks.append((rows, np.hstack((ca[m], cb[m])), np.hstack((wa[m, None] * half, half))))
