@@ -314,8 +314,9 @@ def test_collision_rows_are_coals_distance_clamped_at_the_broad_phase_with_its_e
 def test_rows_a_lower_bound_puts_beyond_the_broad_phase_skip_coal_and_change_nothing(push_path):
     """Above a wide table bounding spheres overlap, so the boxes' gap decides which rows skip coal; after
     a small step, what coal found at the last point less how far each pose moved skips most of the
-    rows beyond the broad phase that were asked. Either way the values are those of every row through coal, clamped at `broad`: no more than
-    coal's distance (conservative), beyond the margin (inactive), whichever rows skipped."""
+    rows beyond the broad phase that were asked. Either way the values are those of every row through
+    coal, clamped at `broad`: no more than coal's distance (conservative), beyond the margin
+    (inactive), whichever rows skipped."""
     from lgp_cli.optim.evaluation import PathKinematics
     from lgp_cli.optim.features import Collisions
 
