@@ -602,8 +602,8 @@ def _pair_gaps(term, kin, r: np.ndarray, p: np.ndarray, frames: np.ndarray, ia: 
     close = d < term.broad
     near, d = near[close], d[close]
     dist[near] = d
-    local = np.array([(w, n) for (_, w, n), c in zip(found, close) if c]).reshape(-1, 2, 3)  # a's witness point
-    # and the normal, in a's coordinates
+    # a's witness point and the normal, in a's coordinates, then in the world's
+    local = np.array([(w, n) for (_, w, n), c in zip(found, close) if c]).reshape(-1, 2, 3)
     world = np.einsum("kij,kwj->kwi", Ra[near], local)
     pa = Pa[near] + world[:, 0]
     normal = world[:, 1]

@@ -219,11 +219,11 @@ class NLP:
 
     def fixed_violations(self, x: np.ndarray, limit: float, top: int = 5
                          ) -> tuple[float, float, list[Violation]] | None:
-        """Constraint rows violated by more than `limit` at x that no variable moves: a zero Jacobian
-        row there and at a random nearby point, where the value is the same (`violations` of those rows alone,
-        None if there is none). No solve can meet them
-        (06: a ball struck into a slide on the table, then put on the bucket 4 cm higher: the slide's
-        height row at the landing is 4 cm off whatever the arms do)."""
+        """`violations` of the constraint rows violated by more than `limit` at x that no variable
+        moves (a zero Jacobian row there and at a random nearby point, where the value is the same), or
+        None if there is none. No solve can meet them (06: a ball struck into a slide on the table, then
+        put on the bucket 4 cm higher: the slide's height row at the landing is 4 cm off whatever the
+        arms do)."""
         suspects = self._still_rows(x, limit)
         if not any(mask.any() for mask in suspects.values()):
             return None
