@@ -24,6 +24,11 @@ FIXED_PROBE = 0.05  # [rad, m] spread of the random point `NLP.fixed_violations`
 FIXED_ZERO = 1e-9  # a Jacobian row's absolute sum, and a value's change, at most this: zero
 
 
+def _excess(kind: str, values: np.ndarray) -> np.ndarray:
+    """How far constraint rows of one kind are violated: |h| for equalities, max(g, 0) for inequalities."""
+    return np.abs(values) if kind == "eq" else np.maximum(values, 0.0)
+
+
 @dataclass
 class _Group:
     """Terms of one kind stacked: row offsets, and how raw Jacobian entries fold into unique ones."""
@@ -194,17 +199,18 @@ class NLP:
         return keys
 
     # -- reporting -----------------------------------------------------------------------
-    def violations(self, x: np.ndarray, top: int = 5, rows: dict | None = None
-                   ) -> tuple[float, float, list[Violation]]:
-        """The largest violation of each kind and the worst `top` violated row groups; `rows`: per kind,
-        a mask of the rows to consider (all by default)."""
+    def violations(self, x: np.ndarray, top: int = 5) -> tuple[float, float, list[Violation]]:
         ev = self.evaluate(x)
+        return self._report({kind: ev[kind][0] for kind in ("eq", "ineq")}, top)
+
+    def _report(self, values: dict, top: int, rows: dict | None = None) -> tuple[float, float, list[Violation]]:
+        """The largest violation of each kind and the worst `top` violated row groups, from the constraint
+        values of each kind; `rows`: per kind, a mask of the rows to consider (all by default)."""
         found: list[Violation] = []
         worst = {}
         for kind in ("eq", "ineq"):
             group = self.groups[kind]
-            values = ev[kind][0]
-            amount = np.abs(values) if kind == "eq" else np.maximum(values, 0.0)
+            amount = _excess(kind, values[kind])
             if rows is not None:
                 amount = np.where(rows[kind], amount, 0.0)
             worst[kind] = float(amount.max(initial=0.0))
@@ -219,36 +225,35 @@ class NLP:
 
     def fixed_violations(self, x: np.ndarray, limit: float, top: int = 5
                          ) -> tuple[float, float, list[Violation]] | None:
-        """`violations` of the constraint rows violated by more than `limit` at x that no variable
-        moves (a zero Jacobian row there and at a random nearby point, where the value is the same), or
-        None if there is none. No solve can meet them (06: a ball struck into a slide on the table, then
-        put on the bucket 4 cm higher: the slide's height row at the landing is 4 cm off whatever the
-        arms do)."""
-        suspects = self._still_rows(x, limit)
+        """The violations (as `violations` reports them) of the constraint rows violated by more than
+        `limit` at x that no variable moves (a zero Jacobian row there and at a random nearby point,
+        where the value is the same), or None if there is none. No solve can meet them (06: a ball
+        struck into a slide on the table, then put on the bucket 4 cm higher: the slide's height row
+        at the landing is 4 cm off whatever the arms do). The evaluation cached is x's again after."""
+        suspects, at_x = self._still_rows(x, limit)
         if not any(mask.any() for mask in suspects.values()):
             return None
-        values = {kind: self.evaluate(x)[kind][0].copy() for kind in suspects}
         rng = np.random.default_rng(0)  # a fixed probe: the verdict is deterministic
         probe = np.clip(x + FIXED_PROBE * rng.standard_normal(self.n), self.layout.lb, self.layout.ub)
-        still = self._still_rows(probe, limit)
-        moved = self.evaluate(probe)
-        fixed = {kind: suspects[kind] & still[kind] & (np.abs(moved[kind][0] - values[kind]) <= FIXED_ZERO)
+        still, at_probe = self._still_rows(probe, limit)
+        self.evaluate(x)  # the solve that follows starts here
+        fixed = {kind: suspects[kind] & still[kind] & (np.abs(at_probe[kind] - at_x[kind]) <= FIXED_ZERO)
                  for kind in suspects}
         if not any(mask.any() for mask in fixed.values()):
             return None
-        return self.violations(x, top, rows=fixed)
+        return self._report(at_x, top, rows=fixed)
 
-    def _still_rows(self, x: np.ndarray, limit: float) -> dict:
-        """Per constraint kind, the rows violated by more than `limit` at x whose Jacobian row is zero."""
+    def _still_rows(self, x: np.ndarray, limit: float) -> tuple[dict, dict]:
+        """Per constraint kind, the rows violated by more than `limit` at x whose Jacobian row is zero,
+        and the constraint values there."""
         ev = self.evaluate(x)
-        out = {}
+        still, values = {}, {}
         for kind in ("eq", "ineq"):
             group = self.groups[kind]
-            values, data = ev[kind]
-            amount = np.abs(values) if kind == "eq" else values
+            values[kind], data = ev[kind]
             slope = np.bincount(group.rows, weights=np.abs(data), minlength=group.m)
-            out[kind] = (amount > limit) & (slope <= FIXED_ZERO)
-        return out
+            still[kind] = (_excess(kind, values[kind]) > limit) & (slope <= FIXED_ZERO)
+        return still, values
 
     def __repr__(self) -> str:
         return f"NLP({self.n} variables, {self.groups['sos'].m} cost rows, {self.m_eq} eq, {self.m_ineq} ineq)"

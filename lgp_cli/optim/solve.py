@@ -212,8 +212,8 @@ class PathResume:
     x: np.ndarray
     multipliers: Multipliers
     keep: frozenset
-    seconds: float = 0.0
-    violation: float = np.inf
+    seconds: float
+    violation: float
 
     def __repr__(self) -> str:
         return f"PathResume(guess {self.guess}, {len(self.x)} variables, mu={self.multipliers.mu:g})"
