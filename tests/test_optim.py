@@ -22,10 +22,11 @@ from lgp_cli.optim.solve import optimize_skeleton
 THROW = "(grasp baxterL blueBall) (throw baxterL blueBall) (place3 blueBall bucket)"
 
 
-def world_and_steps(problem_file: str, skeleton: str) -> tuple[World, list]:
+def world_and_steps(problem_file: str, skeleton: str, suite: str = "tool_use",
+                    domain: str = "tool_use.g") -> tuple[World, list]:
     """A shipped problem's World and the logic steps of a skeleton in it."""
-    scene = load_scene(SCENES / "tool_use" / problem_file)
-    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    scene = load_scene(SCENES / suite / problem_file)
+    problem = make_problem(scene, load_domain(DOMAINS / domain))
     return World(scene), follow(problem.logic, problem.start, parse_decisions(skeleton))
 
 
@@ -441,7 +442,7 @@ HIT = "(grasp baxterR stick) (hit stick blueBall) (place3 blueBall bucket)"
 def test_impulse_rows_match_finite_differences(problem_file: str, skeleton: str, planar: bool, rounding):
     """A hit that sets its object sliding has the planar rows (horizontal momentum, direction, the
     tool's vertical change), one into flight the 3-D ones; both at the default and a sharper rounding."""
-    from lgp_cli.optim.features import Impulse, ImpulseSign
+    from lgp_cli.optim.features import Impulse, ImpulseEnergy, ImpulseSign
 
     world, steps = world_and_steps(problem_file, skeleton)
     entries = build_skeleton([s.geometry for s in steps])
@@ -450,11 +451,12 @@ def test_impulse_rows_match_finite_differences(problem_file: str, skeleton: str,
     layout = problem.layout
     (term,) = [t for t in problem.terms if isinstance(t, Impulse)]
     (sign,) = [t for t in problem.terms if isinstance(t, ImpulseSign)]
-    assert term.planar == planar and term.rows == (4 if planar else 6)
+    (energy,) = [t for t in problem.terms if isinstance(t, ImpulseEnergy)]
+    assert term.planar == planar and term.rows == (4 if planar else 6) and energy.impulse is term
     if rounding is not None:
         term.rounding = rounding
     x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
-    for checked in (term, sign):
+    for checked in (term, sign, energy):
         assert_jacobian_matches_finite_differences(lambda y, t=checked: _term_dense(t, layout, y), x, checked)
 
 
@@ -538,6 +540,90 @@ def test_hit_direction_rows_match_finite_differences(level: str, problem_file: s
     x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
     for term in terms:
         assert_jacobian_matches_finite_differences(lambda y, t=term: _term_dense(t, layout, y), x, term)
+
+
+STRUCK_STICK = ("(grasp baxterR shaftA) (hitSlide shaftA shaftB table1) (hitSlideAndSit shaftB redBall table1) "
+                "(grasp baxterL redBall)")  # two-sticks: the struck stick slides into the ball
+THROWN_STICK = ("(grasp baxterL shaftA) (throw baxterL shaftA) (hitSlideAndSit shaftA redBall table1) "
+                "(grasp baxterL redBall)")  # awkward-folded-sticks: the thrown tool strikes the ball
+
+
+@pytest.mark.parametrize("scene, skeleton, flight", [(("creation", "two-sticks.g"), STRUCK_STICK, False),
+                                                     (("obstacles", "awkward-folded-sticks.g"), THROWN_STICK, True)])
+@pytest.mark.parametrize("level", ["pose", "sequence"])
+def test_striker_approach_rows_match_finite_differences(level: str, scene: tuple, skeleton: str, flight: bool):
+    """A striker sliding from an earlier blow, or flying from a throw, has one approach row per blow."""
+    from lgp_cli.optim.features import StrikerApproach
+
+    suite, name = scene
+    world, steps = world_and_steps(name, skeleton, suite, "tool_creation.g")
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            level, Settings(collisions="off"))
+    layout = problem.layout
+    (term,) = [t for t in problem.terms if isinstance(t, StrikerApproach)]
+    assert (term.flight_time > 0) == flight and term.s0 < term.s and term.rows == 1
+    x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
+    assert_jacobian_matches_finite_differences(lambda y: _term_dense(term, layout, y), x, term)
+
+
+def test_a_stick_slid_into_the_ball_cannot_knock_it_back_towards_the_robot():
+    """two-sticks: one stick struck into the other, which slides on into the ball. The second stick
+    moves away from the robot to reach the ball, so its blow sends the ball farther away, never into
+    the other gripper's reach. Its approach row makes the pose level say so; without it the pose
+    level holds (and a path bound used to spend 5 s finding out)."""
+    from lgp_cli.optim.features import StrikerApproach
+    from lgp_cli.optim.nlp import NLP, solve_nlp
+
+    world, steps = world_and_steps("two-sticks.g", STRUCK_STICK, "creation", "tool_creation.g")
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "pose", Settings())
+    _, with_row, _ = solve_nlp(problem.nlp, "pose", problem.layout.x0, SolverOptions())
+    assert not with_row.feasible
+    nlp = NLP(problem.layout, [t for t in problem.terms if not isinstance(t, StrikerApproach)])
+    _, without, _ = solve_nlp(nlp, "pose", problem.layout.x0, SolverOptions())
+    assert without.feasible
+
+
+KNOCK = ("(grasp baxterR box) (handover baxterR box baxterL) (hitSlide box blueBall table1) "
+         "(grasp baxterR blueBall)")
+
+
+def test_a_tool_that_comes_to_its_blow_from_the_far_side_is_drawn_back_to_swing_into_it():
+    """06: the box reaches past the ball to knock it back towards baxterR, so the interpolated start
+    guess moves the box away from the blow's direction (the energy row above J/m_B: closing speed
+    below zero). Drawn back over the slices before the blow, the box closes in fast enough (the row
+    holds); 04's stick, which arrives along its blow, is left as it is."""
+    from functools import partial
+
+    from lgp_cli.optim import solve
+    from lgp_cli.optim.evaluation import PathKinematics
+    from lgp_cli.optim.features import ImpulseEnergy
+    from lgp_cli.optim.swing import wound_up
+
+    def energy_row(problem, x):
+        (term,) = [t for t in problem.terms if isinstance(t, ImpulseEnergy)]
+        pk = PathKinematics(problem.layout, x)
+        _, dvb, u, _ = term.impulse.hit(pk)
+        return term.evaluate(pk)[0][0], term.blow(u, dvb)[0]
+
+    def path_guess(problem_file: str, skeleton: str):
+        """The path problem on the start guess from a solved sequence level, as `lgp solve` builds it."""
+        world, steps = world_and_steps(problem_file, skeleton)
+        entries, names = build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps]
+        sequence, x, result, _ = solve._solve_level(world, entries, names, "sequence", Settings(), SolverOptions(),
+                                                    None, lambda: SolverOptions())
+        assert result.feasible
+        return build_problem(world, entries, names, "path", Settings(), x_init=partial(solve.transfer, sequence, x))
+
+    problem = path_guess("problem-06.g", KNOCK)
+    row, blow = energy_row(problem, problem.layout.x0)
+    assert blow > 0.1 and row > blow  # a real blow, and the box moves away from it
+    swung = wound_up(problem, problem.layout.x0)
+    assert swung is not None and energy_row(problem, swung)[0] < 0.0
+    assert np.all(swung >= problem.layout.lb) and np.all(swung <= problem.layout.ub)
+    problem = path_guess("problem-04.g", HIT_SLIDE)
+    row, blow = energy_row(problem, problem.layout.x0)
+    assert 0.0 < row <= blow and wound_up(problem, problem.layout.x0) is None
 
 
 def test_a_pair_watched_at_some_slices_is_missed_at_the_others():
@@ -803,20 +889,21 @@ def test_a_check_after_the_solve_makes_a_level_infeasible_and_its_violations_sta
 
 
 def test_a_wrecked_path_ends_after_its_first_round_without_another_start_guess(monkeypatch):
-    """A thrown stick that must slide into a hit passes the keyframe levels, and its path is violated by
-    20 m/s² of flight after every round and from every start guess: it ends after the first round,
-    reported as a wreck, with one path problem built (no second start guess, no fresh sequence level)."""
+    """A thrown stick that falls onto the ball to knock it back passes the keyframe levels, and its path
+    is violated by several m/s² of flight after every round and from every start guess: it ends after
+    the first round, reported as a wreck, with one path problem built (no second start guess, no fresh
+    sequence level)."""
     from lgp_cli.optim import solve
     from lgp_cli.optim.aula import AulaOptions
 
-    scene = load_scene(SCENES / "creation" / "two-sticks.g")
+    scene = load_scene(SCENES / "obstacles" / "awkward-folded-sticks.g")
     problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
-    steps = follow(problem.logic, problem.start, parse_decisions(
-        "(grasp baxterR shaftA) (throw baxterR shaftA) (hitSlideAndSit shaftA redBall table1) (grasp baxterR redBall)"))
+    steps = follow(problem.logic, problem.start, parse_decisions(THROWN_STICK))
     built = []
     original = solve.build_problem
     monkeypatch.setattr(solve, "build_problem", lambda *a, **k: built.append(a[3]) or original(*a, **k))
-    plan = optimize_skeleton(World(scene), "two-sticks.g", "tool_creation.g", [str(s.decision) for s in steps],
+    plan = optimize_skeleton(World(scene), "awkward-folded-sticks.g", "tool_creation.g",
+                             [str(s.decision) for s in steps],
                              [s.geometry for s in steps], options=SolverOptions.as_lgp_solve(), build_up=True)
     pose, sequence, path = plan.levels
     assert pose.feasible and sequence.feasible and not path.feasible

@@ -167,7 +167,7 @@ def test_sliding_with_coulomb_friction_is_valid_only_with_its_coefficient(world,
 def test_a_hit_with_momentum_off_fails_impulse_momentum(world, run):
     spec = hit(world)
     xb = spec.objects["puckB"][:, 0]
-    xb[4:] = xb[4] + 1.5 * (xb[4:] - xb[4])  # puckB leaves 50 % faster
+    xb[4:] = xb[4] + 0.5 * (xb[4:] - xb[4])  # puckB leaves half as fast (a blow that adds no energy)
     report = run(spec)
     assert report.failed_kinds == ["impulse momentum"]
     worst = report.worst("impulse momentum")
@@ -182,6 +182,23 @@ def test_a_hit_pushing_sideways_fails_impulse_direction(world, run):
     report = run(spec)
     assert report.failed_kinds == ["impulse direction"]
     assert report.worst("impulse direction").amount == pytest.approx(0.3, rel=1e-6)
+
+
+def test_a_puck_leaving_faster_than_an_elastic_blow_allows_fails_impulse_energy(world, run):
+    """The blow is elastic (restitution 1): puckB leaving 50 % faster, with puckA recoiling so that
+    momentum still holds, takes energy from nowhere."""
+    spec = hit(world)
+    t, s = spec.times, 4
+    xa, xb = spec.objects["puckA"][:, 0], spec.objects["puckB"][:, 0]
+    v_in = (xa[s] - xa[s - 1]) / (t[s] - t[s - 1])
+    extra = 0.5 * (4.0 * v_in / 3.0) * (t[s:] - t[s])  # 50 % more of B's discrete velocity out of the hit
+    xb[s:] += extra
+    xa[s:] -= extra / 2.0  # m_A = 2 kg, m_B = 1 kg
+    report = run(spec)
+    assert report.failed_kinds == ["impulse energy"]
+    worst = report.worst("impulse energy")
+    assert worst.frames == ("puckA", "puckB") and worst.slice == s
+    assert worst.amount == pytest.approx(2.0 * v_in / 3.0, rel=1e-6)  # (2 − 4/3) v_in of B's velocity
 
 
 def test_a_tool_bouncing_up_off_a_sliding_puck_fails_impulse_momentum(world, run):

@@ -32,6 +32,7 @@ from .features import (
     HitDirection,
     Homing,
     Impulse,
+    ImpulseEnergy,
     ImpulseSign,
     Inside,
     MidpointCollisions,
@@ -39,6 +40,7 @@ from .features import (
     OnSurface,
     Overlap,
     QuatNorm,
+    StrikerApproach,
     Term,
 )
 from .layout import Layout, build_layout
@@ -500,7 +502,8 @@ def _physics(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: 
                 planar = after is not None and after.kind == "dynamicOn"
                 impulse = Impulse("impulse", "eq", e.frames, (s,) * (4 if planar else 6), times=grid.times,
                                   masses=masses, s=s, core=_core(world, e.frames[0]), planar=planar)
-                out.extend((impulse, ImpulseSign("impulse sign", "ineq", e.frames, (s,), impulse=impulse)))
+                out.extend((impulse, ImpulseSign("impulse sign", "ineq", e.frames, (s,), impulse=impulse),
+                            ImpulseEnergy("impulse energy", "ineq", e.frames, (s,), impulse=impulse)))
     gravity = _gravity(settings)
     for seg in modes.segments:
         if seg.kind not in DYNAMIC_KINDS:
@@ -537,12 +540,30 @@ def _hit_directions(world: World, entries: list[SkeletonEntry], grid: TimeGrid, 
             out.extend(HitDirection(f"hit direction{suffix}", kind, e.frames, (s,) * rows[kind], s=s, e=end,
                                     core=core, flight_time=flight, gravity=gravity)
                        for kind, suffix in (("eq", ""), ("ineq", " sign")))
+            approach = _striker_approach(modes, grid, e.frames, s, core, gravity)
+            if approach is not None:
+                out.append(approach)
     for flight, landing in drops(world, entries):
         s, end = grid.slice_of(flight.start), grid.slice_of(landing.start)
         if 0 <= s < end:
             out.append(DropFromRest("drop from rest", "eq", flight.frames, (s,) * 3, s=s, e=end,
                                     flight_time=float(grid.times[end] - grid.times[s]), gravity=gravity))
     return out
+
+
+def _striker_approach(modes: ModePlan, grid: TimeGrid, frames: tuple[str, ...], s: int, core: tuple,
+                      gravity: np.ndarray) -> StrikerApproach | None:
+    """The keyframe levels' approach row of a blow at slice s whose striker flies or slides into a
+    resting object: then its velocity follows from its keyframes."""
+    a, b = frames
+    striker, struck = modes.segment_at(a, s - 1), modes.segment_at(b, s - 1)
+    if striker is None or striker.kind not in DYNAMIC_KINDS or not 0 <= striker.start < s:
+        return None
+    if struck is not None and struck.kind in DYNAMIC_KINDS:
+        return None
+    flight = float(grid.times[s] - grid.times[striker.start]) if striker.kind == "dynamic" else 0.0
+    return StrikerApproach("striker approach", "ineq", frames, (s,), s=s, s0=striker.start, core=core,
+                           flight_time=flight, gravity=gravity)
 
 
 def drops(world: World, entries: list[SkeletonEntry]) -> list[tuple[SkeletonEntry, SkeletonEntry]]:

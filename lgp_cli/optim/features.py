@@ -547,6 +547,92 @@ class ImpulseSign(Term):
         return self.scale * np.array([value]), blocks
 
 
+@dataclass(repr=False)
+class ImpulseEnergy(Term):
+    """A blow adds no energy. A's point at B's centre closes in on B at w = u · (v_q − v_B⁻) before it
+    (v_q: where that point of A, turning with A, was at slice s−1, (p_B(s) − p_A(s−1) − R_A(s−1) R_A(s)ᵀ
+    (p_B(s) − p_A(s)))/h1; v_B⁻ = (p_B(s) − p_B(s−1))/h1), so a swung stick strikes with its tip's speed.
+    Newton's law of restitution with e <= 1 bounds the impulse along u by J <= 2 w M, M = 1/(1/m_A +
+    f/m_B), f = 1 (f = |u_xy|² for a `planar` blow, the table taking up B's vertical part), with A's
+    momentum as `Impulse` has it. The row, in m/s as J/m_B = u · Δv_B (planar: u_xy · Δv_B / f):
+    J/m_B − 2 k w <= 0 with k = M/m_B = 1/(m_B/m_A + f). With J >= 0 (`ImpulseSign`) it asks w >= 0: a
+    tool that stands still or draws back strikes nothing (momentum alone lets a ball leap off a bat at
+    rest)."""
+
+    impulse: Impulse | None = None
+
+    def blow(self, u: np.ndarray, dvb: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, float, np.ndarray]:
+        """J/m_B with its derivatives by u and Δv_B, and k with its derivative by u."""
+        ma, mb = self.impulse.masses
+        if not self.impulse.planar:
+            return float(u @ dvb), dvb, u, 1.0 / (mb / ma + 1.0), np.zeros(3)
+        flat_u = np.array([u[0], u[1], 0.0])
+        f = float(flat_u @ flat_u)
+        j = float(flat_u @ dvb) / f
+        k = 1.0 / (mb / ma + f)
+        return (j, np.array([dvb[0], dvb[1], 0.0]) / f - 2.0 * j / f * flat_u, flat_u / f, k,
+                -2.0 * k * k * flat_u)
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        imp = self.impulse
+        a, b = imp.frames
+        s = imp.s
+        coef, dvb, u, du = imp.hit(pk)
+        h1 = imp.times[s] - (imp.times[s - 1] if s >= 1 else 0.0)
+        r = pk.pos(b, s) - pk.pos(a, s)
+        M = pk.rot(a, s - 1) @ pk.rot(a, s).T
+        Mr = M @ r
+        closing = (pk.pos(b, s - 1) - pk.pos(a, s - 1) - Mr) / h1
+        w = float(u @ closing)
+        j, dj_du, dj_dvb, k, dk_du = self.blow(u, dvb)
+        c = 2.0 * k / h1  # the row's −d(2 k w) per unit of d(h1 closing)
+        uM = u @ M
+        # gradients of the row by p_A, p_B and ω_A at slices s − 1 and s (through w), and by p_B through Δv_B
+        by = {s - 1: (c * u, -c * u, -c * (u @ _skew(Mr))), s: (-c * uM, c * uM, c * (uM @ _skew(r)))}
+        blocks = [(0, pk.columns(s), self.scale * (dj_du - 2.0 * (w * dk_du + k * closing))[None] @ du)]
+        for slice_, c_dv in coef.items():
+            by_a, by_b, by_turn = by.get(slice_, (None, np.zeros(3), None))
+            parts = [(by_b + c_dv * dj_dvb, pk.jpos(b, slice_))]
+            if by_a is not None:
+                parts += [(by_a, pk.jpos(a, slice_)), (by_turn, pk.jang(a, slice_))]
+            grad = sum(g @ J for g, J in parts if J is not None)
+            if not np.isscalar(grad):
+                blocks.append((0, pk.columns(slice_), self.scale * grad[None]))
+        return self.scale * np.array([j - 2.0 * k * w]), blocks
+
+
+@dataclass(repr=False)
+class StrikerApproach(Term):
+    """Where the keyframe levels have no velocities but A's own are known: A strikes the resting B at
+    slice s from a free flight or a slide that began at slice s0, so it must be moving towards B,
+    u · v_A >= 0 (1 row, −u · v_A <= 0). In flight for T = t_s − t_s0, v_A = (p_A(s) − p_A(s0))/T + g T/2
+    [m/s]; sliding, v_A points along p_A(s) − p_A(s0) (horizontal) [m]. A stick thrown from beside the
+    robot moves away from it, so it cannot knock a ball back towards the robot."""
+
+    s: int = 0
+    s0: int = 0
+    core: tuple = (np.zeros(3), np.zeros(3))
+    rounding: float = CORE_ROUNDING
+    flight_time: float = 0.0  # [s]; 0: A slides
+    gravity: np.ndarray = field(default_factory=lambda: GRAVITY.copy())
+
+    def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
+        a = self.frames[0]
+        u, du = _hit_direction(pk, self.frames, self.s, self.core, self.rounding)
+        T = self.flight_time
+        keep = np.ones(3) if T > 0 else np.array([1.0, 1.0, 0.0])
+        per = 1.0 / T if T > 0 else 1.0
+        v = (pk.pos(a, self.s) - pk.pos(a, self.s0)) * per * keep
+        if T > 0:
+            v = v + 0.5 * T * self.gravity
+        by_v = -(u * keep * per)[None]  # d(−u · v)/dp_A(s)
+        blocks = [(0, pk.columns(self.s), self.scale * (-v[None] @ du + by_v @ pk.jpos(a, self.s)))]
+        J0 = pk.jpos(a, self.s0)
+        if J0 is not None:
+            blocks.append((0, pk.columns(self.s0), self.scale * (-by_v @ J0)))
+        return self.scale * np.array([-float(u @ v)]), blocks
+
+
 # --------------------------------------------------------------------------- collisions
 
 @dataclass

@@ -32,13 +32,14 @@ from .build import (
     penalty_overlap,
 )
 from .evaluation import PathKinematics
-from .features import SHARP_ROUNDING, Impulse
+from .features import SHARP_ROUNDING, Impulse, ImpulseEnergy
 from .layout import Layout
 from .modes import DYNAMIC_KINDS, ModePlan
 from .nlp import Multipliers, SolverOptions, solve_nlp
 from .reach import out_of_reach
 from .result import LEVELS, Event, LevelResult, Plan, Trajectory, Violation
 from .skeleton import SkeletonEntry, build_skeleton
+from .swing import wound_up
 from .timing import TimeGrid
 
 
@@ -345,7 +346,12 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         return problem, x, LevelResult(level, False, "out of reach (no solve: the arms' reach bound)",
                                        problem.nlp.objective(x), far[0].amount, 0.0, 0, 0.0, budget().tolerance,
                                        problem.nlp.n, tuple(far[:5]), hopeless=True), None
-    x, result, multipliers = _solve_sharp(problem, level, problem.layout.x0 if x0 is None else x0, budget, warm)
+    start = x0
+    if start is None:
+        start = problem.layout.x0
+        swung = wound_up(problem, start) if level == "path" else None
+        start = start if swung is None else swung
+    x, result, multipliers = _solve_sharp(problem, level, start, budget, warm)
     retry = level != "path" and not (result.feasible or result.hopeless or result.timed_out)
     turned = _landings_turned(problem) if retry else None
     if turned is not None:
@@ -425,13 +431,18 @@ def _infeasible_by(result: LevelResult, found: list[Violation]) -> LevelResult:
 
 def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sharpened: bool = False):
     """`solve_nlp`, and at the path level, where plans are checked against contact normals, once more
-    from a feasible solution with the hits' core boxes sharpened (`_hit_direction`). `sharpened`: x0
+    from a feasible solution with the hits' core boxes sharpened (`_hit_direction`) and their energy
+    rows (`ImpulseEnergy`) joined: from the start they slow the solve down (04's hit: 321 iterations
+    instead of 145), while the first solution's swing mostly meets them already. `sharpened`: x0
     already solves the sharpened rows (a re-solve after the collision re-check), so solve them once."""
     hits = [t for t in problem.terms if isinstance(t, Impulse)] if level == "path" else []
+    energy = [] if sharpened else [t for t in problem.terms if isinstance(t, ImpulseEnergy)]
     sharp_rounding = min(SHARP_ROUNDING, 0.1 * budget().tolerance)  # its error in u stays below the tolerance
     for term in hits if sharpened else ():
         term.rounding = sharp_rounding
+    _scaled(problem, energy, 0.0)
     x, result, multipliers = solve_nlp(problem.nlp, level, x0, budget(), warm=warm)
+    _scaled(problem, energy, 1.0)
     if not hits or sharpened or not result.feasible:
         return x, result, multipliers
     for term in hits:
@@ -440,6 +451,14 @@ def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sha
     x, sharp, multipliers = solve_nlp(problem.nlp, level, x, budget(), warm=multipliers)
     return x, replace(sharp, seconds=sharp.seconds + result.seconds, iterations=sharp.iterations + result.iterations), \
         multipliers
+
+
+def _scaled(problem: Problem, terms: list, scale: float) -> None:
+    """Set the terms' scale (0: rows that hold trivially) and drop the NLP's cached evaluation."""
+    for term in terms:
+        term.scale = scale
+    if terms:
+        problem.nlp.forget()
 
 
 def _remaining(options: SolverOptions, deadline: float) -> SolverOptions:

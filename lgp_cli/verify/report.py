@@ -42,6 +42,7 @@ KINDS: dict[str, Kind] = {k.name: k for k in (
     Kind("slide height", "m", "sliding frame not at its resting height on the support's top"),
     Kind("impulse momentum", "kg·m/s", "momentum change of the two frames of a hit does not cancel"),
     Kind("impulse direction", "m/s", "hit frame's velocity change not along the contact normal"),
+    Kind("impulse energy", "m/s", "hit frame leaves faster than an elastic blow from the closing speed allows"),
     Kind("touch", "m", "|signed distance| of the two frames of a touch event"),
     Kind("attach touch", "m", "|signed distance| of the two regions of an attach at its keyframe"),
     Kind("inside", "m", "gripper point outside the object's shape"),

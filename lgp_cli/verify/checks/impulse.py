@@ -1,5 +1,5 @@
-"""Hits (`impulse A B` at slice s): momentum of the two frames is conserved and B is pushed along the
-contact normal.
+"""Hits (`impulse A B` at slice s): momentum of the two frames is conserved, B is pushed along the
+contact normal, and the blow adds no energy.
 
 Velocities per frame: v⁻ = (p_s - p_{s-1})/h1, v⁺ = (p_{s+1} - p_s)/h2. Momentum violation
 |m_A Δv_A + m_B Δv_B| [kg·m/s] with the scene's masses (`mass=`, default 1 kg). Direction violation
@@ -10,6 +10,11 @@ When B slides on a table from slice s on, the table takes up the vertical part o
 then m_B Δv_B,xy = J n_xy and m_A Δv_A = −J n. The momentum violation is the horizontal sum
 m_A Δv_A,xy + m_B Δv_B,xy with, as third component, m_A Δv_A,z + J n_z for J = m_B n_xy · Δv_B / |n_xy|²;
 the direction violation is Δv_B's horizontal part off n_xy.
+
+Energy: with the closing speed w = (v_q − v_B⁻) · n before the blow, v_q the velocity of A's point at
+B's centre at slice s (where that point, turning with A, was at slice s − 1), a restitution of at most
+1 bounds the blow by J <= 2 w / (1/m_A + f/m_B), f = 1 (f = |n_xy|² for a slide). The violation [m/s]
+is (J − that bound)/m_B: a ball cannot leap off a tool that stands still or draws back.
 """
 
 from __future__ import annotations
@@ -51,15 +56,25 @@ def check_impulse(ctx: Context) -> Iterator[Finding | Unchecked]:
             along = float(dv[b][:2] @ n_flat)
             across = abs(float(dv[b][0] * n_flat[1] - dv[b][1] * n_flat[0]))
             normal = "the normal's horizontal part"
+            reach = flat  # B's share of the blow's effect along n
         else:
             residual = ma * dv[a] + mb * dv[b]
             seen = "m_A Δv_A + m_B Δv_B"
             along = float(dv[b] @ n)
             across = float(np.linalg.norm(np.cross(dv[b], n)))
             normal = "the normal"
+            blow, reach = mb * along, 1.0
         yield Finding("impulse momentum", float(np.linalg.norm(residual)), (a, b), s, float(t[s]),
                       detail=f"{seen} with m = {ma:g}, {mb:g} kg: {np.array2string(residual, precision=3)} kg·m/s")
         off = across if along >= 0 else float(np.linalg.norm(dv[b]))
         yield Finding("impulse direction", off, (a, b), s, float(t[s]),
                       detail=f"|Δv_B| {np.linalg.norm(dv[b]):.3g} m/s, {along:.3g} m/s along {normal} "
                              f"(distance {hit.distance:.3g} m)")
+        ia, ib = ctx.slices.index(a), ctx.slices.index(b)
+        Ra0, Ra1, pos = ctx.slices.rot[s - 1, ia], ctx.slices.rot[s, ia], ctx.slices.pos
+        point_before = pos[s - 1, ia] + Ra0 @ Ra1.T @ (pos[s, ib] - pos[s, ia])  # A's point at B's centre
+        closing = float((pos[s - 1, ib] - point_before) @ n) / (t[s] - t[s - 1])
+        most = 2.0 * closing / (1.0 / ma + reach / mb)  # restitution 1: the blow gives back what it took
+        yield Finding("impulse energy", max(blow - most, 0.0) / mb, (a, b), s, float(t[s]),
+                      detail=f"blow {blow:.3g} N·s, at most {max(most, 0.0):.3g} N·s from closing at "
+                             f"{closing:.3g} m/s")
