@@ -626,6 +626,26 @@ def test_a_tool_that_comes_to_its_blow_from_the_far_side_is_drawn_back_to_swing_
     assert 0.0 < row <= blow and wound_up(problem, problem.layout.x0) is None
 
 
+def test_a_stick_laid_on_the_wall_may_touch_the_wall_but_not_the_table_the_wall_stands_on():
+    """04: the stick thrown onto wall1, a board fixed upright on the table. While it lies there, the
+    stick and the wall are an intended contact; the stick and the table are not (the path solved
+    without that pair cut 27 cm into the table, and `lgp verify` rejected it), nor is the ball that
+    rests on the table an excuse for the table's contact with the stick."""
+    from lgp_cli.optim.build import _intended
+
+    world, steps = world_and_steps("problem-04.g", "(grasp baxterR stick1) (push stick1 redBall table1) "
+                                   "(throw baxterR stick1) (place3 stick1 wall1) (grasp baxterL redBall)")
+    problem = build_problem(world, build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps],
+                            "path", Settings(steps=2))
+    on_wall = next(seg for seg in problem.modes.segments if seg.frame == "stick1" and seg.kind == "stableOn")
+    pairs, spans = _intended(world, problem.layout, problem.modes, problem.entries, problem.grid)
+    for s in range(on_wall.start, on_wall.end + 1):
+        assert frozenset(("stick1", "wall1")) in spans[s]
+        assert frozenset(("stick1", "table1")) not in pairs[s]
+    before = next(seg for seg in problem.modes.segments if seg.frame == "redBall" and seg.kind == "initial")
+    assert frozenset(("redBall", "table1")) in spans[before.start]  # a resting object and its own support
+
+
 def test_a_pair_watched_at_some_slices_is_missed_at_the_others():
     """A pair is watched at the slices where the start guess brought it close; coming close at
     another slice counts as missed (and is watched in a re-solve), not as covered."""

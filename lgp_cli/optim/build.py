@@ -99,30 +99,36 @@ class Problem:
         return f"Problem({self.grid!r}, {self.nlp!r})"
 
 
-def _group_frames(layout: Layout, s: int, frame: str) -> set[str]:
+def _group_frames(layout: Layout, s: int, frame: str, supports: bool = True) -> set[str]:
     """Frames rigidly attached to `frame` in slice s's tree (the hand with its fingers, a tool's parts).
-    On the world's link, `frame` with its supports (its ancestors): an object lifted off a table may
-    graze that table, but not the other objects resting on it."""
+    On the world link, `frame` up to its rigid body's root and, with `supports`, the frame that body
+    rests on: an object lifted off a table may graze that table, but not the other objects resting on
+    it, nor what the table itself stands on (a stick laid on problem 04's wall may not cut into the
+    table the wall stands on: `lgp verify` rejected such a plan)."""
     model = layout.trees[layout.tree_of[s]].model
     i = model.index[frame]
     link = model.link_of[i]
     if link != model.n_links:
         return {name for k, name in enumerate(model.names) if model.link_of[k] == link}
-    group = set()
-    while i >= 0:
-        group.add(model.names[i])
+    root = model.index[model.rigid_root(frame)]
+    group = {model.names[i]}
+    while i != root:
         i = int(model.parent[i])
+        group.add(model.names[i])
+    if supports and model.parent[root] >= 0:
+        group.add(model.names[int(model.parent[root])])
     return group
 
 
-def _contact_frames(world: World, layout: Layout, s: int, frame: str) -> set[str]:
+def _contact_frames(world: World, layout: Layout, s: int, frame: str, supports: bool = True) -> set[str]:
     """The shapes a contact literal names: a frame with a shape itself (a tool's tip, not the rest of
-    the tool) and, while it rests, its supports (fingers picking an object may graze its table); a
-    frame without one its rigid group (a gripper marker stands for its fingers)."""
+    the tool) and, while it rests, with `supports` what it rests on (fingers picking an object may
+    graze its table); a frame without one its rigid group (a gripper marker stands for its fingers)."""
     if world.scene.frames[frame].shape is None:
-        return _group_frames(layout, s, frame)
+        return _group_frames(layout, s, frame, supports)
     model = layout.trees[layout.tree_of[s]].model
-    return _group_frames(layout, s, frame) if model.link_of[model.index[frame]] == model.n_links else {frame}
+    return _group_frames(layout, s, frame, supports) if model.link_of[model.index[frame]] == model.n_links \
+        else {frame}
 
 
 def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[SkeletonEntry],
@@ -143,7 +149,8 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
     for seg in modes.segments:
         if seg.parent is not None and (initial or seg.kind != "initial"):
             add(seg.start, seg.end, True,
-                lambda s, g=seg: (_contact_frames(world, layout, s, g.parent), _group_frames(layout, s, g.frame)))
+                lambda s, g=seg: (_contact_frames(world, layout, s, g.parent, supports=False),
+                                  _group_frames(layout, s, g.frame)))
     for e in entries:
         if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:
             first = max(grid.slice_of(e.start), 0)
