@@ -16,6 +16,7 @@ from lgp_cli.logic.problem import make_problem
 from lgp_cli.logic.walk import follow, parse_decisions
 from lgp_cli.optim.build import Settings, build_problem
 from lgp_cli.optim.nlp import SolverOptions
+from lgp_cli.optim.result import LevelResult, Plan
 from lgp_cli.optim.skeleton import build_skeleton
 from lgp_cli.optim.solve import optimize_skeleton
 
@@ -644,6 +645,30 @@ def test_a_stick_laid_on_the_wall_may_touch_the_wall_but_not_the_table_the_wall_
         assert frozenset(("stick1", "table1")) not in pairs[s]
     before = next(seg for seg in problem.modes.segments if seg.frame == "redBall" and seg.kind == "initial")
     assert frozenset(("redBall", "table1")) in spans[before.start]  # a resting object and its own support
+
+
+def test_a_path_whose_start_guesses_fail_with_no_time_left_to_solve_the_sequence_afresh_is_undecided(monkeypatch):
+    """Both start guesses used up the path level's time and failed: the last attempt, the path from
+    the sequence level solved afresh, was never begun, so the path is reported as out of time
+    (undecided: a search tries it again with longer), not infeasible."""
+    from lgp_cli.optim import solve
+
+    world, steps = world_and_steps("problem-05.g", THROW)
+    options = SolverOptions(max_seconds=2.0)
+    failed = LevelResult("path", False, "augmented Lagrangian: constraints remain violated", 1.0, 0.03, 0.0,
+                         200, options.max_seconds, 1e-3)
+
+    def built_up(*args, **kwargs):
+        plan = Plan("p05", "tool_use", tuple(str(s.decision) for s in steps), (), levels=[failed])
+        plan.multipliers["pose"] = None
+        return plan
+
+    monkeypatch.setattr(solve, "_built_up", built_up)
+    plan = optimize_skeleton(world, "problem-05.g", "tool_use.g", [str(s.decision) for s in steps],
+                             [s.geometry for s in steps], options=options)
+    (path,) = plan.levels
+    assert not path.feasible and path.timed_out and plan.resume is None
+    assert path.status.endswith("no time left for the sequence level solved afresh")
 
 
 def test_a_pair_watched_at_some_slices_is_missed_at_the_others():

@@ -267,7 +267,8 @@ def test_a_path_that_ran_out_of_time_nearly_feasible_or_barely_tried_is_tried_ag
     neither is evidence against the candidate, whose retry (three times as long, resuming) comes before
     the untried ones; one that ran out far from feasible after a fair trial waits behind them. The
     violation that counts is the running guess's (`PathResume.violation`), not the failed first one's
-    the level reports."""
+    the level reports. A time-out without a `resume` is one of the path from the sequence level solved
+    afresh, after both start guesses failed: its violations are the failed guesses', no evidence."""
     from lgp_cli.optim.result import Plan
     from lgp_cli.optim.solve import PathResume
     from lgp_cli.search.mbts import BARELY_TRIED, CLOSE_CALL
@@ -277,7 +278,7 @@ def test_a_path_that_ran_out_of_time_nearly_feasible_or_barely_tried_is_tried_ag
     close, far = 0.5 * CLOSE_CALL * 1e-3, 2 * CLOSE_CALL * 1e-3
     limit = SearchOptions().path_budget
     barely, fair = 0.5 * BARELY_TRIED * limit, 1.5 * BARELY_TRIED * limit
-    cases = [(close, None, True), (far, None, False), (far, PathResume(1, np.zeros(3), None, frozenset(), fair, close),
+    cases = [(close, None, True), (far, None, True), (far, PathResume(1, np.zeros(3), None, frozenset(), fair, close),
                                                        True),
              (far, PathResume(1, np.zeros(3), None, frozenset(), barely, far), True),
              (close, PathResume(1, np.zeros(3), None, frozenset(), fair, far), False)]

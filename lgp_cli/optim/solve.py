@@ -177,7 +177,10 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
     # the sequence level continued the pose level's multipliers: solve it afresh too, and the path from there
     options = options or SolverOptions()
     left = options.max_seconds - path.seconds
-    if left < MIN_SECONDS:
+    if left < MIN_SECONDS:  # undecided: the time ran out before the last attempt could begin (06's
+        # six actions in a search's 5 s first path bound; only the afresh sequence solution's path holds)
+        plan.levels[-1] = replace(path, timed_out=True,
+                                  status=path.status + "; no time left for the sequence level solved afresh")
         return plan
     pose = replace(plan, levels=plan.levels[:1], solutions={"pose": plan.solutions["pose"]}, multipliers={},
                    timings={"pose": plan.timings.get("pose", 0.0)})

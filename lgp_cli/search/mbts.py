@@ -617,10 +617,12 @@ def _reason(result: LevelResult) -> str:
 def _said_nothing(plan: Plan, limit: float) -> bool:
     """Whether a path bound that ran out of its `limit` seconds is no evidence against its candidate:
     the start guess it was on was converging (every violation within CLOSE_CALL tolerances) or barely
-    tried (it ran less than BARELY_TRIED of the limit, the first guess having failed in the rest)."""
+    tried (it ran less than BARELY_TRIED of the limit, the first guess having failed in the rest), or
+    both start guesses failed and the time ran out before or during the path from the sequence level
+    solved afresh (no `resume`), an attempt its violations say nothing of (06: only that path holds)."""
     resume, result = plan.resume, plan.levels[-1]
     if resume is None:
-        return max(result.max_eq, result.max_ineq) <= CLOSE_CALL * result.tolerance
+        return True
     return resume.violation <= CLOSE_CALL * result.tolerance or resume.seconds < BARELY_TRIED * limit
 
 
