@@ -451,6 +451,19 @@ def _hit_direction(pk: PathKinematics, frames: tuple[str, ...], s: int,
     return u, (np.eye(3) - np.outer(u, u)) @ dr / length
 
 
+def _keyframe_velocity(pk: PathKinematics, frame: str, s0: int, s1: int, T: float, gravity: np.ndarray,
+                       at_end: bool) -> tuple[np.ndarray, np.ndarray]:
+    """A frame's velocity from its keyframes s0 and s1 alone: in free flight for T seconds (T > 0) the
+    parabola's, at its start (p(s1) − p(s0))/T − g T/2 or at its end (p(s1) − p(s0))/T + g T/2 [m/s];
+    sliding (T = 0) its horizontal displacement, which points the same way [m]. Returns it and the
+    per-coordinate factor of dp(s1) in it (that of dp(s0) is its negative)."""
+    factor = np.ones(3) / T if T > 0 else np.array([1.0, 1.0, 0.0])
+    v = (pk.pos(frame, s1) - pk.pos(frame, s0)) * factor
+    if T > 0:
+        v = v + (0.5 if at_end else -0.5) * T * gravity
+    return v, factor
+
+
 @dataclass(repr=False)
 class HitDirection(Term):
     """Where the keyframe levels have no velocities: a resting B struck by A at slice s leaves along
@@ -479,10 +492,7 @@ class HitDirection(Term):
         u, du = _hit_direction(pk, self.frames, self.s, self.core, self.rounding)
         T = self.flight_time
         keep = np.ones(3) if T > 0 else np.array([1.0, 1.0, 0.0])  # a slide: horizontal parts only
-        per = 1.0 / T if T > 0 else 1.0  # d d / d p_B(e)
-        d = (pk.pos(b, self.e) - pk.pos(b, self.s)) * per * keep
-        if T > 0:
-            d = d - 0.5 * T * self.gravity
+        d, factor = _keyframe_velocity(pk, b, self.s, self.e, T, self.gravity, at_end=False)
         uu = u * keep
         if self.kind == "eq":
             value, by_u, by_d = np.cross(uu, d), -_skew(d), _skew(uu)
@@ -491,7 +501,7 @@ class HitDirection(Term):
         else:
             length = float(np.sqrt(d @ d + self.epsilon ** 2))
             value, by_u, by_d = np.array([self.lean * length - uu @ d]), -d[None], (self.lean * d / length - uu)[None]
-        by_u, by_d = by_u * keep, by_d * (keep * per)
+        by_u, by_d = by_u * keep, by_d * factor
         blocks = [(0, pk.columns(self.s), self.scale * (by_u @ du - by_d @ pk.jpos(b, self.s)))]
         if pk.jpos(b, self.e) is not None:
             blocks.append((0, pk.columns(self.e), self.scale * (by_d @ pk.jpos(b, self.e))))
@@ -619,13 +629,8 @@ class StrikerApproach(Term):
     def evaluate(self, pk: PathKinematics) -> tuple[np.ndarray, list[Block]]:
         a = self.frames[0]
         u, du = _hit_direction(pk, self.frames, self.s, self.core, self.rounding)
-        T = self.flight_time
-        keep = np.ones(3) if T > 0 else np.array([1.0, 1.0, 0.0])
-        per = 1.0 / T if T > 0 else 1.0
-        v = (pk.pos(a, self.s) - pk.pos(a, self.s0)) * per * keep
-        if T > 0:
-            v = v + 0.5 * T * self.gravity
-        by_v = -(u * keep * per)[None]  # d(−u · v)/dp_A(s)
+        v, factor = _keyframe_velocity(pk, a, self.s0, self.s, self.flight_time, self.gravity, at_end=True)
+        by_v = -(u * factor)[None]  # d(−u · v)/dp_A(s)
         blocks = [(0, pk.columns(self.s), self.scale * (-v[None] @ du + by_v @ pk.jpos(a, self.s)))]
         J0 = pk.jpos(a, self.s0)
         if J0 is not None:

@@ -349,12 +349,10 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
         return problem, x, LevelResult(level, False, "out of reach (no solve: the arms' reach bound)",
                                        problem.nlp.objective(x), far[0].amount, 0.0, 0, 0.0, budget().tolerance,
                                        problem.nlp.n, tuple(far[:5]), hopeless=True), None
-    start = x0
-    if start is None:
-        start = problem.layout.x0
-        swung = wound_up(problem, start) if level == "path" else None
-        start = start if swung is None else swung
-    x, result, multipliers = _solve_sharp(problem, level, start, budget, warm)
+    if x0 is None:
+        swung = wound_up(problem, problem.layout.x0) if level == "path" else None
+        x0 = problem.layout.x0 if swung is None else swung
+    x, result, multipliers = _solve_sharp(problem, level, x0, budget, warm)
     retry = level != "path" and not (result.feasible or result.hopeless or result.timed_out)
     turned = _landings_turned(problem) if retry else None
     if turned is not None:
