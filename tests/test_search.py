@@ -239,6 +239,26 @@ def test_path_candidates_of_rules_whose_paths_failed_wait_behind_rules_not_yet_t
     assert search._pop_path() == (hit_left, levels)
 
 
+def test_a_path_the_robot_itself_failed_counts_against_its_rules_with_that_arm_only():
+    """The right arm's hit failed with its elbow into the torso worst: that counts against the hit
+    done with the right arm, not with the left, which goes before the throw by its cheaper sequence
+    bound. A failure that names no robot frame (the ball's flight) counts against the rules whatever
+    the arm: the left arm's ball hit waits after the right arm's failed."""
+    from lgp_cli.optim.result import Violation
+
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
+    ball_hit_right, ball_hit_left = (_walk(search, f"(grasp {arm} blueBall)", "(hitSlide blueBall stick table1)",
+                                           f"(place {arm} blueBall bucket)") for arm in ("baxterR", "baxterL"))
+    levels = ("pose", "sequence", "path")
+    elbow = Violation("collision", ("torso_collision0", "right_upper_elbow_collision0"), 9, 0.015)
+    search._apply(hit_right, levels, _failed_path(hit_right, elbow))
+    assert search._evidence(hit_left) == 0 and search._evidence(throw) == 0
+    search._path = [(3.0, throw), (2.0, hit_left)]
+    assert search._pop_path() == (hit_left, levels)
+    search._apply(ball_hit_right, levels, _failed_path(ball_hit_right, Violation("flight", ("blueBall",), 12, 0.3)))
+    assert search._evidence(ball_hit_left) == 1 and search._evidence(throw) == 0
+
+
 def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_rules():
     """A hit's path bound that ran out of its first limit waits behind the throw and behind the other
     hit of the same rules (not yet tried), though it bounds cheapest: a time-out says nothing of the

@@ -20,6 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import cache
 
+from ..kin.pairs import robot_of
 from ..kin.world import World
 from ..logic.engine import NO_TAG, Decision, Logic, State, Successor
 from ..optim.build import Settings
@@ -130,8 +131,9 @@ class Search:
         self._seq: list = []
         self._path: list[tuple[float, Node]] = []  # (sequence cost, node): path candidates (`_pop_path`)
         # Path bounds that failed (a wreck twice: still violated by a unit after the first round, such a
-        # chain of blows is far off) and that ran out of time, per kind of skeleton: its rules (`_pattern`),
-        # and an object with the decisions on it, for the objects the worst violation names (`_chains`:
+        # chain of blows is far off) and that ran out of time, per kind of skeleton: its rules (`_pattern`;
+        # with the arms that act, when the worst violation names the robot: hook-left's right elbow hit
+        # the torso, and the left arm's attach, the plan, waited behind every untried pattern), and an object with the decisions on it, for the objects the worst violation names (`_chains`:
         # on 06 a ball struck straight at the bucket fails whatever the box does between blow and landing)
         self._failures: Counter = Counter()
         self._timeouts: Counter = Counter()
@@ -139,6 +141,8 @@ class Search:
         self._far: dict[int, int] = {}  # node id -> of those, the ones that ended far from feasible (CLOSE_CALL)
         self._timed_out: dict[int, Plan] = {}  # node id -> its last path bound, which ran out of time
         self._poses_since_path = 0  # pose bounds applied since the last path bound ended (`_pop_path`)
+        model = world.model
+        self._robot = frozenset(name for i, name in enumerate(model.names) if robot_of(model, i) is not None)
         self._start = 0.0
 
     # -- bounds --------------------------------------------------------------------------
@@ -448,7 +452,8 @@ class Search:
     def _evidence(self, node: Node) -> int:
         """Evidence against a path candidate (`_pop_path`)."""
         return self._far.get(node.id, 0) + max(self._failures[kind] + max(self._timeouts[kind] - 1, 0)
-                                               for kind in (_pattern(node), *_chains(node)))
+                                               for kind in (_pattern(node), _pattern(node, self._robot),
+                                                            *_chains(node)))
 
     def _apply(self, node: Node, levels: tuple[str, ...], plan: Plan) -> None:
         self.cache[(node.skeleton(), levels[-1])] = plan
@@ -475,7 +480,10 @@ class Search:
             (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
         if level == "path" and not ok:
             blamed = set(result.violations[0].frames) if result.violations else set()
-            for kind in (_pattern(node), *(c for c in _chains(node) if c[0] in blamed)):
+            # the robot's own failure (an elbow into the torso, a grasp out of reach) is the arms':
+            # it says nothing of the same rules done with the other arm
+            rules = _pattern(node, self._robot) if blamed & self._robot else _pattern(node)
+            for kind in (rules, *(c for c in _chains(node) if c[0] in blamed)):
                 if undecided:
                     self._timeouts[kind] += 1
                 else:
@@ -626,9 +634,9 @@ def _said_nothing(plan: Plan, limit: float) -> bool:
     return resume.violation <= CLOSE_CALL * result.tolerance or resume.seconds < BARELY_TRIED * limit
 
 
-def _pattern(node: Node) -> tuple[str, ...]:
-    """The rules of node's skeleton, without their arguments."""
-    return tuple(n.step.decision.rule for n in node.path())
+def _pattern(node: Node, robot: frozenset[str] = frozenset()) -> tuple[str, ...]:
+    """The rules of node's skeleton, without their arguments but those in `robot` (the arms that act)."""
+    return tuple(" ".join((d.rule, *(a for a in d.args if a in robot))) for d in (n.step.decision for n in node.path()))
 
 
 def _chains(node: Node) -> list[tuple[str, tuple[str, ...]]]:
