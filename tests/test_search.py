@@ -259,6 +259,30 @@ def test_a_path_the_robot_itself_failed_counts_against_its_rules_with_that_arm_o
     assert search._evidence(ball_hit_left) == 1 and search._evidence(throw) == 0
 
 
+def test_evidence_against_a_waiting_path_candidate_ages_with_the_path_bounds_applied_meanwhile():
+    """The left arm's hit waits behind the throw after the right arm's hit failed (one failure of its
+    rules), until PATH_AGING path bounds of other patterns were applied since it was queued: then it
+    comes first again by its cheaper sequence bound, though the throw was queued anew meanwhile."""
+    from lgp_cli.optim.result import Violation
+    from lgp_cli.search.mbts import PATH_AGING
+
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
+    levels = ("pose", "sequence", "path")
+    search._apply(hit_right, levels, _failed_path(hit_right, Violation("flight", ("blueBall",), 12, 0.3)))
+    search._queue_path(1.0, hit_left)
+    others = [_walk(search, f"(grasp {arm} blueBall)", "(hitSlide blueBall stick table1)",
+                    f"(place {arm} blueBall bucket)") for arm in ("baxterR", "baxterL")]
+    others.append(_walk(search, "(graspSlide baxterR stick table1)", "(hit stick blueBall)",
+                        "(place3 blueBall bucket)"))
+    assert len(others) >= PATH_AGING
+    for other in others[:PATH_AGING]:
+        search._queue_path(3.0, throw)
+        assert search._pop_path() == (throw, levels)
+        search._apply(other, levels, _failed_path(other))
+    search._queue_path(3.0, throw)
+    assert search._pop_path() == (hit_left, levels)
+
+
 def test_a_path_that_ran_out_of_time_counts_against_itself_and_not_against_its_rules():
     """A hit's path bound that ran out of its first limit waits behind the throw and behind the other
     hit of the same rules (not yet tried), though it bounds cheapest: a time-out says nothing of the

@@ -32,6 +32,7 @@ from .tree import Node
 EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
 TASKS_PER_WORKER = 2  # bounds submitted ahead per worker process
 PREFIX_WORTH = 3  # a failed goal's prefix gets its own pose bound if it has this many undecided goals below
+PATH_AGING = 3  # path bounds applied while a candidate waits that offset one unit of evidence against it (`_aged`)
 PATIENCE = 4  # pose bounds a suspect path candidate waits for, per unit of evidence against it (`_pop_path`)
 LOOP_RANK = 2  # a step back to a logic state met earlier on the path (not the one it starts from: a push
 # changes no fact) ranks its node this much deeper: such a skeleton does symbolically what a shorter
@@ -141,6 +142,8 @@ class Search:
         self._far: dict[int, int] = {}  # node id -> of those, the ones that ended far from feasible (CLOSE_CALL)
         self._timed_out: dict[int, Plan] = {}  # node id -> its last path bound, which ran out of time
         self._poses_since_path = 0  # pose bounds applied since the last path bound ended (`_pop_path`)
+        self._paths_applied = 0  # path bounds applied so far, and when each waiting candidate was queued (`_aged`)
+        self._queued_at: dict[int, int] = {}
         model = world.model
         self._robot = frozenset(name for i, name in enumerate(model.names) if robot_of(model, i) is not None)
         self._start = 0.0
@@ -433,7 +436,8 @@ class Search:
         with three times as long, before a pattern that keeps failing gets one more try (first, if it
         was a close call); and one time-out says little of the rules (a hit's path that needs longer),
         but a pattern whose candidates keep running out of time yields the path slot (two-sticks: ten
-        5 s time-outs of struck sticks sliding into the ball held up its attach).
+        5 s time-outs of struck sticks sliding into the ball held up its attach). The evidence ages
+        while the candidate waits (`_aged`), so that it does not wait for ever.
 
         `patient`: the best waits while fewer than PATIENCE times its evidence squared pose bounds were
         applied since the last path bound ended (06: a ball struck straight at the bucket, tried
@@ -443,11 +447,23 @@ class Search:
         if not free:
             return None
 
-        best = min(free, key=lambda e: (self._evidence(e[1]), "sequence" not in e[1].results, e[0], e[1].id))
-        if patient and self._poses_since_path < PATIENCE * self._evidence(best[1]) ** 2:
+        best = min(free, key=lambda e: (self._aged(e[1]), "sequence" not in e[1].results, e[0], e[1].id))
+        if patient and self._poses_since_path < PATIENCE * self._aged(best[1]) ** 2:
             return None
         self._path.remove(best)
         return best[1], ("pose", "sequence", "path")
+
+    def _aged(self, node: Node) -> int:
+        """The evidence against a waiting path candidate less one for every PATH_AGING path bounds
+        applied since it was queued: untried patterns keep arriving (each new chain of throws and hits),
+        and ahead of them all a candidate with anything against it would never come (hook-in-line's
+        attach, one failed attach touch against it, waited 95 s behind 13 of them)."""
+        waited = self._paths_applied - self._queued_at.get(node.id, self._paths_applied)
+        return max(self._evidence(node) - waited // PATH_AGING, 0)
+
+    def _queue_path(self, cost: float, node: Node) -> None:
+        self._path.append((cost, node))
+        self._queued_at[node.id] = self._paths_applied
 
     def _evidence(self, node: Node) -> int:
         """Evidence against a path candidate (`_pop_path`)."""
@@ -474,6 +490,7 @@ class Search:
                      and self._solver_for(node, levels).max_seconds < self.options.solver.max_seconds)
         self.stats.computed[level] += 1
         self._poses_since_path = 0 if level == "path" else self._poses_since_path + (level == "pose")
+        self._paths_applied += level == "path"
         if undecided:
             self.stats.retried += 1
         else:
@@ -499,7 +516,7 @@ class Search:
             del self.cache[(node.skeleton(), level)]
             if plan.resume is not None:  # where it stopped: the next attempt continues from there
                 self._timed_out[node.id] = plan
-            self._path.append((plan.levels[-2].cost, node))
+            self._queue_path(plan.levels[-2].cost, node)
         elif not ok and level == "pose" and node.terminal and self._pose_target(node) is not None:
             self._goal_failed[node.id] = result  # ruled out once its prefixes are decided (_next_task)
         elif not ok:
@@ -513,11 +530,11 @@ class Search:
                 # bound would only rank it: its path task solves the sequence level (awkward-folded-sticks:
                 # 86 sequence bounds, none infeasible, took 50 of the workers' 240 s; 18 paths were tried)
                 if self._evidence(node) > 0:
-                    self._path.append((result.cost, node))
+                    self._queue_path(result.cost, node)
                 else:
                     heapq.heappush(self._seq, (result.cost, node.id, node))
         elif level == "sequence":
-            self._path.append((result.cost, node))
+            self._queue_path(result.cost, node)
         else:
             self.solutions.append(Solution(plan, time.perf_counter() - self._start, node))
 
