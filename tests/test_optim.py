@@ -650,25 +650,43 @@ def test_a_stick_laid_on_the_wall_may_touch_the_wall_but_not_the_table_the_wall_
 def test_a_path_whose_start_guesses_fail_with_no_time_left_to_solve_the_sequence_afresh_is_undecided(monkeypatch):
     """Both start guesses used up the path level's time and failed: the last attempt, the path from
     the sequence level solved afresh, was never begun, so the path is reported as out of time
-    (undecided: a search tries it again with longer), not infeasible."""
+    (undecided: a search tries it again with longer), not infeasible. The retry, given that plan,
+    goes straight on with the sequence level solved afresh from the pose solution, in all its time,
+    instead of failing the two start guesses again."""
     from lgp_cli.optim import solve
 
     world, steps = world_and_steps("problem-05.g", THROW)
+    actions, geometry = [str(s.decision) for s in steps], [s.geometry for s in steps]
     options = SolverOptions(max_seconds=2.0)
+    pose, sequence = (LevelResult(level, True, "converged", 1.0, 0.0, 0.0, 20, 0.1, 1e-3)
+                      for level in ("pose", "sequence"))
     failed = LevelResult("path", False, "augmented Lagrangian: constraints remain violated", 1.0, 0.03, 0.0,
                          200, options.max_seconds, 1e-3)
 
     def built_up(*args, **kwargs):
-        plan = Plan("p05", "tool_use", tuple(str(s.decision) for s in steps), (), levels=[failed])
-        plan.multipliers["pose"] = None
+        plan = Plan("p05", "tool_use", tuple(actions), (), levels=[pose, sequence, failed])
+        plan.solutions["pose"], plan.multipliers["pose"] = np.ones(3), None
         return plan
 
     monkeypatch.setattr(solve, "_built_up", built_up)
-    plan = optimize_skeleton(world, "problem-05.g", "tool_use.g", [str(s.decision) for s in steps],
-                             [s.geometry for s in steps], options=options)
-    (path,) = plan.levels
-    assert not path.feasible and path.timed_out and plan.resume is None
+    plan = optimize_skeleton(world, "problem-05.g", "tool_use.g", actions, geometry, options=options)
+    path = plan.levels[-1]
+    assert not path.feasible and path.timed_out and plan.resume.guess == solve.AFRESH
     assert path.status.endswith("no time left for the sequence level solved afresh")
+
+    began = []
+
+    def optimized(world, scene, domain, actions, geometry, levels, settings, options, earlier, prefix):
+        began.append(([r.level for r in earlier.levels], earlier.multipliers, options.max_seconds))
+        held = replace(failed, feasible=True, status="augmented Lagrangian: converged")
+        return Plan("p05", "tool_use", tuple(actions), (), levels=[pose, sequence, held])
+
+    monkeypatch.setattr(solve, "_built_up", lambda *args, **kwargs: pytest.fail("the start guesses again"))
+    monkeypatch.setattr(solve, "_optimize", optimized)
+    again = optimize_skeleton(world, "problem-05.g", "tool_use.g", actions, geometry,
+                              options=SolverOptions(max_seconds=6.0), earlier=plan)
+    assert began == [(["pose"], {}, 6.0)]
+    assert again.feasible and again.levels[-1].status.endswith(", from the sequence level solved afresh")
 
 
 def test_a_pair_watched_at_some_slices_is_missed_at_the_others():

@@ -168,6 +168,15 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
     the path level has left: which of the two sequence solutions a path grows from is a matter of
     luck for a local solver (measured on `benchmarks/skeletons.py`, README). A path that is a wreck
     (`LevelResult.hopeless`) gets neither."""
+    options = options or SolverOptions()
+    if earlier is not None and isinstance(earlier.resume, PathResume) and earlier.resume.guess == AFRESH:
+        # both start guesses failed in the attempt that ran out of time: on with the sequence level afresh
+        before = earlier.levels[-1]
+        failed = replace(earlier, levels=[*earlier.levels[:-1], replace(
+            before, seconds=0.0, iterations=0, timed_out=False, status=before.status.replace(NO_TIME_FOR_AFRESH, ""))],
+                         timings={**earlier.timings, "path": 0.0, "total": earlier.timings.get("pose", 0.0)})
+        return _from_afresh(world, scene_path, domain_path, actions, geometry, levels, settings, options, failed,
+                            options.max_seconds)
     plan = _built_up(world, scene_path, domain_path, actions, geometry, levels, settings, options, earlier, prefix,
                      build_up)
     path = plan.levels[-1] if plan.levels else None
@@ -175,15 +184,24 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
             or "pose" not in plan.multipliers:
         return plan
     # the sequence level continued the pose level's multipliers: solve it afresh too, and the path from there
-    options = options or SolverOptions()
     left = options.max_seconds - path.seconds
     if left < MIN_SECONDS:  # undecided: the time ran out before the last attempt could begin (06's
         # six actions in a search's 5 s first path bound; only the afresh sequence solution's path holds)
-        plan.levels[-1] = replace(path, timed_out=True,
-                                  status=path.status + "; no time left for the sequence level solved afresh")
+        plan.levels[-1] = replace(path, timed_out=True, status=path.status + NO_TIME_FOR_AFRESH)
+        plan.resume = PathResume(AFRESH, plan.solutions["pose"], plan.multipliers["pose"], frozenset(), path.seconds,
+                                 max(path.max_eq, path.max_ineq))
         return plan
+    return _from_afresh(world, scene_path, domain_path, actions, geometry, levels, settings, options, plan, left)
+
+
+def _from_afresh(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
+                 geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str], settings: Settings | None,
+                 options: SolverOptions, plan: Plan, left: float) -> Plan:
+    """The sequence level solved afresh from `plan`'s pose solution, without its multipliers, and the
+    path from there in `left` seconds, after `plan`'s path failed from both start guesses."""
+    path = plan.levels[-1]
     pose = replace(plan, levels=plan.levels[:1], solutions={"pose": plan.solutions["pose"]}, multipliers={},
-                   timings={"pose": plan.timings.get("pose", 0.0)})
+                   timings={"pose": plan.timings.get("pose", 0.0)}, resume=None)
     again = _optimize(world, scene_path, domain_path, actions, geometry, levels, settings,
                       replace(options, max_seconds=left), pose, None)
     spent = sum(again.timings.get(level, 0.0) for level in ("sequence", "path"))
@@ -196,21 +214,26 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
         return again
     plan.levels[-1] = replace(path, seconds=path.seconds + spent, timed_out=again.levels[-1].timed_out,
                               status=path.status + "; the same from the sequence level solved afresh")
+    plan.resume = None
     plan.timings["path"] = path.seconds + spent
     plan.timings["total"] = plan.timings.get("total", 0.0) + spent
     return plan
 
 
 MIN_SECONDS = 0.5  # a path level's time left below which a further attempt is not begun
+NO_TIME_FOR_AFRESH = "; no time left for the sequence level solved afresh"
+AFRESH = 2  # `PathResume.guess` past the two start guesses: both failed, and a retry goes on at once with
+# the sequence level solved afresh (06's retry otherwise spent 5 s failing them again)
 
 
 @dataclass(frozen=True)
 class PathResume:
     """Where a path level ran out of time, for a retry with more time to continue instead of replaying
     the same iterates: the start guess it was on (0: tools as the sequence level grasped them, 1: held
-    as at home), its solution so far, multipliers and penalty, the collision pairs it watched, and how
-    far that guess got: the seconds it ran in this attempt (a second guess may have had only what the
-    first left) and its largest violation when the time ran out."""
+    as at home; AFRESH: both failed, and x and the multipliers are the pose level's), its solution so
+    far, multipliers and penalty, the collision pairs it watched, and how far that guess got: the
+    seconds it ran in this attempt (a second guess may have had only what the first left) and its
+    largest violation when the time ran out."""
 
     guess: int
     x: np.ndarray

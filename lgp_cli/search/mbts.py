@@ -26,7 +26,7 @@ from ..logic.engine import NO_TAG, Decision, Logic, State, Successor
 from ..optim.build import Settings
 from ..optim.nlp import BOUND_SLACK, SolverOptions
 from ..optim.result import LevelResult, Plan
-from ..optim.solve import optimize_skeleton
+from ..optim.solve import AFRESH, optimize_skeleton
 from .tree import Node
 
 EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
@@ -134,8 +134,9 @@ class Search:
         # Path bounds that failed (a wreck twice: still violated by a unit after the first round, such a
         # chain of blows is far off) and that ran out of time, per kind of skeleton: its rules (`_pattern`;
         # with the arms that act, when the worst violation names the robot: hook-left's right elbow hit
-        # the torso, and the left arm's attach, the plan, waited behind every untried pattern), and an object with the decisions on it, for the objects the worst violation names (`_chains`:
-        # on 06 a ball struck straight at the bucket fails whatever the box does between blow and landing)
+        # the torso, and the left arm's attach, the plan, waited behind every untried pattern), and an
+        # object with the decisions on it, for the objects the worst violation names (`_chains`: on 06 a
+        # ball struck straight at the bucket fails whatever the box does between blow and landing)
         self._failures: Counter = Counter()
         self._timeouts: Counter = Counter()
         self._attempts: dict[int, int] = {}  # node id -> path bounds that ran out of time
@@ -643,10 +644,11 @@ def _said_nothing(plan: Plan, limit: float) -> bool:
     """Whether a path bound that ran out of its `limit` seconds is no evidence against its candidate:
     the start guess it was on was converging (every violation within CLOSE_CALL tolerances) or barely
     tried (it ran less than BARELY_TRIED of the limit, the first guess having failed in the rest), or
-    both start guesses failed and the time ran out before or during the path from the sequence level
-    solved afresh (no `resume`), an attempt its violations say nothing of (06: only that path holds)."""
+    both start guesses failed and the time ran out before (`resume` AFRESH: the retry goes straight on
+    there) or during (no `resume`) the path from the sequence level solved afresh, an attempt its
+    violations say nothing of (06: only that path holds)."""
     resume, result = plan.resume, plan.levels[-1]
-    if resume is None:
+    if resume is None or resume.guess == AFRESH:
         return True
     return resume.violation <= CLOSE_CALL * result.tolerance or resume.seconds < BARELY_TRIED * limit
 
