@@ -259,6 +259,28 @@ def test_a_path_the_robot_itself_failed_counts_against_its_rules_with_that_arm_o
     assert search._evidence(ball_hit_left) == 1 and search._evidence(throw) == 0
 
 
+def test_a_failure_an_object_is_blamed_for_counts_against_the_same_rules_on_it_whatever_else_they_name():
+    """A thrown stick that slides into the ball wrecked its path with its own flight worst: a stick
+    thrown by the same arm to slide into the tip piece instead waits too (the same rules on the stick),
+    one grasped by sliding first does not; when the failure names the robot (the gripper is not inside
+    the stick) the other skeleton's rules on the stick are not blamed."""
+    from lgp_cli.optim.result import Violation
+
+    scene = load_scene(SCENES / "creation" / "hook-in-line.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    throw = ("(grasp baxterR stick)", "(throw baxterR stick)")
+    levels = ("pose", "sequence", "path")
+    for worst, blamed in ((("flight", ("stick",), 19, 211.0), 1), (("inside", ("baxterR", "stick"), 9, 0.05), 0)):
+        search = Search(problem.logic, problem.start, World(scene), "hook-in-line", "tool_creation",
+                        SearchOptions(max_depth=4))
+        into_ball = _walk(search, *throw, "(hitSlideAndSit stick redBall table1)", "(grasp baxterR redBall)")
+        into_tip = _walk(search, *throw, "(hitSlideAndSit stick tipBase table1)")
+        slid_first = _walk(search, "(graspSlide baxterR stick table1)", "(throw baxterR stick)",
+                           "(hitSlideAndSit stick tipBase table1)")
+        search._apply(into_ball, levels, _failed_path(into_ball, Violation(*worst)))
+        assert search._evidence(into_tip) == blamed and search._evidence(slid_first) == 0
+
+
 def test_evidence_against_a_waiting_path_candidate_ages_with_the_path_bounds_applied_meanwhile():
     """The left arm's hit waits behind the throw after the right arm's hit failed (one failure of its
     rules), until PATH_AGING path bounds of other patterns were applied since it was queued: then it

@@ -136,7 +136,8 @@ class Search:
         # with the arms that act, when the worst violation names the robot: hook-left's right elbow hit
         # the torso, and the left arm's attach, the plan, waited behind every untried pattern), and an
         # object with the decisions on it, for the objects the worst violation names (`_chains`: on 06 a
-        # ball struck straight at the bucket fails whatever the box does between blow and landing)
+        # ball struck straight at the bucket fails whatever the box does between blow and landing; and
+        # with their rules and arms alone: a thrown stick cannot slide into a hit, whatever it strikes)
         self._failures: Counter = Counter()
         self._timeouts: Counter = Counter()
         self._attempts: dict[int, int] = {}  # node id -> path bounds that ran out of time
@@ -470,7 +471,7 @@ class Search:
         """Evidence against a path candidate (`_pop_path`)."""
         return self._far.get(node.id, 0) + max(self._failures[kind] + max(self._timeouts[kind] - 1, 0)
                                                for kind in (_pattern(node), _pattern(node, self._robot),
-                                                            *_chains(node)))
+                                                            *_chains(node), *_chains(node, self._robot)))
 
     def _apply(self, node: Node, levels: tuple[str, ...], plan: Plan) -> None:
         self.cache[(node.skeleton(), levels[-1])] = plan
@@ -499,9 +500,12 @@ class Search:
         if level == "path" and not ok:
             blamed = set(result.violations[0].frames) if result.violations else set()
             # the robot's own failure (an elbow into the torso, a grasp out of reach) is the arms':
-            # it says nothing of the same rules done with the other arm
-            rules = _pattern(node, self._robot) if blamed & self._robot else _pattern(node)
-            for kind in (rules, *(c for c in _chains(node) if c[0] in blamed)):
+            # it says nothing of the same rules done with the other arm; an object's (a thrown stick
+            # that cannot slide into its hit) holds for the same rules on it whatever else they name
+            mine = bool(blamed & self._robot)
+            rules = _pattern(node, self._robot) if mine else _pattern(node)
+            chains = _chains(node) + ([] if mine else _chains(node, self._robot))
+            for kind in (rules, *(c for c in chains if c[0] in blamed)):
                 if undecided:
                     self._timeouts[kind] += 1
                 else:
@@ -658,11 +662,13 @@ def _pattern(node: Node, robot: frozenset[str] = frozenset()) -> tuple[str, ...]
     return tuple(" ".join((d.rule, *(a for a in d.args if a in robot))) for d in (n.step.decision for n in node.path()))
 
 
-def _chains(node: Node) -> list[tuple[str, tuple[str, ...]]]:
-    """Per object named in node's skeleton: (object, the decisions that name it, in order)."""
+def _chains(node: Node, robot: frozenset[str] | None = None) -> list[tuple[str, tuple[str, ...]]]:
+    """Per object named in node's skeleton: (object, the decisions that name it, in order); with
+    `robot`, each decision as its rule and the arguments in `robot` (`_pattern`)."""
     decisions = [n.step.decision for n in node.path()]
     names = dict.fromkeys(a for d in decisions for a in d.args)
-    return [(name, tuple(str(d) for d in decisions if name in d.args)) for name in names]
+    word = str if robot is None else (lambda d: "rule: " + " ".join((d.rule, *(a for a in d.args if a in robot))))
+    return [(name, tuple(word(d) for d in decisions if name in d.args)) for name in names]
 
 
 def _open_goals(node: Node, enough: int) -> int:
