@@ -657,9 +657,14 @@ def _said_nothing(plan: Plan, limit: float) -> bool:
     return resume.violation <= CLOSE_CALL * result.tolerance or resume.seconds < BARELY_TRIED * limit
 
 
+def _abstract(decision: Decision, robot: frozenset[str]) -> str:
+    """A decision as its rule and those of its arguments in `robot` (the arms that act)."""
+    return " ".join((decision.rule, *(a for a in decision.args if a in robot)))
+
+
 def _pattern(node: Node, robot: frozenset[str] = frozenset()) -> tuple[str, ...]:
-    """The rules of node's skeleton, without their arguments but those in `robot` (the arms that act)."""
-    return tuple(" ".join((d.rule, *(a for a in d.args if a in robot))) for d in (n.step.decision for n in node.path()))
+    """The rules of node's skeleton, without their arguments but those in `robot`."""
+    return tuple(_abstract(n.step.decision, robot) for n in node.path())
 
 
 def _chains(node: Node, robot: frozenset[str] | None = None) -> list[tuple[str, tuple[str, ...]]]:
@@ -667,7 +672,7 @@ def _chains(node: Node, robot: frozenset[str] | None = None) -> list[tuple[str, 
     `robot`, each decision as its rule and the arguments in `robot` (`_pattern`)."""
     decisions = [n.step.decision for n in node.path()]
     names = dict.fromkeys(a for d in decisions for a in d.args)
-    word = str if robot is None else (lambda d: "rule: " + " ".join((d.rule, *(a for a in d.args if a in robot))))
+    word = str if robot is None else (lambda d: "rule: " + _abstract(d, robot))
     return [(name, tuple(word(d) for d in decisions if name in d.args)) for name in names]
 
 
