@@ -18,7 +18,7 @@ import time
 from collections import Counter, deque
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from functools import cache
+from functools import cache, partial
 
 from ..kin.pairs import robot_of
 from ..kin.world import World
@@ -449,8 +449,9 @@ class Search:
         if not free:
             return None
 
-        best = min(free, key=lambda e: (self._aged(e[1]), "sequence" not in e[1].results, e[0], e[1].id))
-        if patient and self._poses_since_path < PATIENCE * self._aged(best[1]) ** 2:
+        aged = {e[1].id: self._aged(e[1]) for e in free}
+        best = min(free, key=lambda e: (aged[e[1].id], "sequence" not in e[1].results, e[0], e[1].id))
+        if patient and self._poses_since_path < PATIENCE * aged[best[1].id] ** 2:
             return None
         self._path.remove(best)
         return best[1], ("pose", "sequence", "path")
@@ -672,7 +673,8 @@ def _chains(node: Node, robot: frozenset[str] | None = None) -> list[tuple[str, 
     `robot`, each decision as its rule and the arguments in `robot` (`_pattern`)."""
     decisions = [n.step.decision for n in node.path()]
     names = dict.fromkeys(a for d in decisions for a in d.args)
-    word = str if robot is None else (lambda d: "rule: " + _abstract(d, robot))
+    # a decision reads "(rule ...)", its abstraction "rule ...": the two kinds of chain share no key
+    word = str if robot is None else partial(_abstract, robot=robot)
     return [(name, tuple(word(d) for d in decisions if name in d.args)) for name in names]
 
 
