@@ -57,6 +57,10 @@ KNOCK_THEN_THROW = ("(grasp baxterR box) (handover baxterR box baxterL) (hitSlid
 def test_problem_06_box_knocks_the_ball_to_the_other_hand_which_throws_it_onto_the_bucket(tmp_path: Path):
     doc, _ = solved_and_verified(SCENES / "tool_use" / "problem-06.g", DOMAINS / "tool_use.g", KNOCK_THEN_THROW,
                                  tmp_path / "p06")
+    # the path holds from the first start guess: the box's drawn-back swing keeps its energy row from
+    # the start (left out, the solve slowed the swing down, and the sharpened re-solve stuck 4 cm off)
+    path = doc["levels"][2]["status"]
+    assert "start guess" not in path and "afresh" not in path, path
     objects = doc["trajectory"]["objects"]
     start, ball, bucket = objects["blueBall"][0], objects["blueBall"][-1], objects["bucket"][-1]
     assert abs(ball[0] - bucket[0]) <= 0.15 and abs(ball[1] - bucket[1]) <= 0.15  # on the .3 m plate

@@ -455,12 +455,17 @@ def _infeasible_by(result: LevelResult, found: list[Violation]) -> LevelResult:
 
 def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sharpened: bool = False):
     """`solve_nlp`, and at the path level, where plans are checked against contact normals, once more
-    from a feasible solution with the hits' core boxes sharpened (`_hit_direction`) and their energy
-    rows (`ImpulseEnergy`) joined: from the start they slow the solve down (04's hit: 321 iterations
-    instead of 145), while the first solution's swing mostly meets them already. `sharpened`: x0
-    already solves the sharpened rows (a re-solve after the collision re-check), so solve them once."""
+    from a feasible solution with the hits' core boxes sharpened (`_hit_direction`) and the energy
+    rows (`ImpulseEnergy`) that x0 violates joined: from the start they slow the solve down (04's
+    hit, its stick at rest in the start guess: 99 iterations and a collision re-solve to a path four
+    times as costly), while the first solution's swing mostly meets them already. An energy row x0
+    meets (a tool drawn back by `wound_up`) holds from the start: left out, it lets the solve slow the
+    swing down, and the warm re-solve, its penalty already stiff, cannot speed it up again (06: the
+    box's blow 0.5 m/s short, the re-solve stuck 4 cm off after 8 steps). `sharpened`: x0 already
+    solves the sharpened rows (a re-solve after the collision re-check), so solve them once."""
     hits = [t for t in problem.terms if isinstance(t, Impulse)] if level == "path" else []
-    energy = [] if sharpened else [t for t in problem.terms if isinstance(t, ImpulseEnergy)]
+    energy = [] if sharpened else _violated(problem, [t for t in problem.terms if isinstance(t, ImpulseEnergy)],
+                                             x0, budget().tolerance)
     sharp_rounding = min(SHARP_ROUNDING, 0.1 * budget().tolerance)  # its error in u stays below the tolerance
     for term in hits if sharpened else ():
         term.rounding = sharp_rounding
@@ -475,6 +480,14 @@ def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sha
     x, sharp, multipliers = solve_nlp(problem.nlp, level, x, budget(), warm=multipliers)
     return x, replace(sharp, seconds=sharp.seconds + result.seconds, iterations=sharp.iterations + result.iterations), \
         multipliers
+
+
+def _violated(problem: Problem, terms: list, x: np.ndarray, tolerance: float) -> list:
+    """The inequality terms among `terms` that x violates by more than `tolerance`."""
+    if not terms:
+        return []
+    pk = PathKinematics(problem.layout, x)
+    return [t for t in terms if np.max(t.evaluate(pk)[0], initial=0.0) > tolerance * t.scale]
 
 
 def _scaled(problem: Problem, terms: list, scale: float) -> None:
