@@ -532,14 +532,17 @@ def test_hit_direction_rows_match_finite_differences(level: str, problem_file: s
 
     world, steps = world_and_steps(problem_file, skeleton)
     entries = build_skeleton([s.geometry for s in steps])
-    problem = build_problem(world, entries, [s.decision.rule for s in steps], level, Settings(collisions="off"))
+    problem = build_problem(world, entries, [s.decision.rule for s in steps], level, Settings(collisions="off"),
+                            clear_strikers=True)
     layout = problem.layout
     terms = [t for t in problem.terms if isinstance(t, HitDirection)]
     assert sorted(t.kind for t in terms) == ["eq", "ineq"]
     assert all((t.flight_time > 0) == flight for t in terms)
     assert sorted(t.rows for t in terms) == ([1, 3] if flight else [1, 1])
+    clear = [t for t in problem.terms if t.name == "striker clear of the support"]
+    assert [t.frames[1] for t in clear] == ["table1"]  # the struck ball rests on table1
     x = layout.x0 + 0.03 * np.random.default_rng(4).standard_normal(layout.n)
-    for term in terms:
+    for term in terms + clear:
         assert_jacobian_matches_finite_differences(lambda y, t=term: _term_dense(t, layout, y), x, term)
 
 
@@ -1145,6 +1148,37 @@ def test_a_ball_struck_into_a_slide_cannot_be_put_on_the_bucket_above_the_table_
     worst = pose.violations[0]
     assert (worst.feature, worst.frames) == ("onSurface", ("table1", "blueBall"))
     assert worst.amount == pytest.approx(0.04, abs=1e-6) and pose.max_eq == pytest.approx(worst.amount)
+
+
+def test_a_blow_from_below_that_needs_the_striker_inside_the_table_fails_at_the_pose_level():
+    """06: a ball struck straight into the 0.8 s flight onto the bucket leaves steeper than the table
+    lets a box strike it: without the striker's clearance the keyframes had the box 7 cm deep in the
+    table, and only the path level found it out. The pose level now fails on that row; where the
+    solution already meets it (04's stick above the table at its blow) the rows never join the solve,
+    so a skeleton's solve is the same as without them."""
+    from lgp_cli.optim.build import striker_clearances
+    from lgp_cli.optim.evaluation import PathKinematics
+
+    world, steps = world_and_steps("problem-06.g", "(grasp baxterL box) (hit box blueBall) (place3 blueBall bucket)")
+    plan = optimize_skeleton(world, "problem-06.g", "tool_use.g", [str(s.decision) for s in steps],
+                             [s.geometry for s in steps], levels=("pose",), options=SolverOptions.as_lgp_solve())
+    pose = plan.levels[0]
+    assert not pose.feasible
+    assert ("striker clear of the support", ("box", "table1")) in {(v.feature, v.frames) for v in pose.violations}
+
+    world, steps = world_and_steps("problem-04.g", HIT_SLIDE)
+    entries, names = build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps]
+    plan = optimize_skeleton(world, "problem-04.g", "tool_use.g", [str(s.decision) for s in steps],
+                             [s.geometry for s in steps], levels=("pose",), options=SolverOptions.as_lgp_solve(),
+                             build_up=True)
+    assert plan.feasible
+    problem = build_problem(world, entries, names, "pose", Settings(), clear_strikers=True)
+    (clear,) = [t for t in problem.terms if t.name == "striker clear of the support"]
+    assert clear.frames == ("stick1", "table1") and clear.kind == "ineq"
+    assert not any(t.name == clear.name for t in build_problem(world, entries, names, "pose", Settings()).terms)
+    value, _ = clear.evaluate(PathKinematics(problem.layout, plan.solutions["pose"]))
+    assert value[0] <= 0.0  # met without the row
+    assert striker_clearances(world, entries, problem.grid, problem.modes)[0].frames == clear.frames
 
 
 def test_only_constraint_rows_that_no_variable_moves_are_fixed_violations(throw_setup):

@@ -24,6 +24,7 @@ from .evaluation import PathKinematics
 from .features import (
     GRAVITY,
     Above,
+    Clearance,
     Collisions,
     ControlCost,
     Distance,
@@ -245,9 +246,12 @@ def build_layout_for(world: World, entries: list[SkeletonEntry], actions: list[s
 
 def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str], level: str,
                   settings: Settings, x_init: np.ndarray | Callable | None = None,
-                  grid: TimeGrid | None = None, keep_pairs: frozenset = frozenset()) -> Problem:
+                  grid: TimeGrid | None = None, keep_pairs: frozenset = frozenset(),
+                  clear_strikers: bool = False) -> Problem:
     """The NLP of one level. `actions` are the action names (for durations); `x_init` a start guess,
-    or a function (layout, modes, grid) -> start guess. Collision pairs are chosen near the start guess."""
+    or a function (layout, modes, grid) -> start guess. Collision pairs are chosen near the start guess.
+    `clear_strikers`: with the keyframe levels' `striker_clearances`, which a solve adds only once its
+    solution violates them (`optim.solve`)."""
     grid, modes, layout = build_layout_for(world, entries, actions, level, settings, grid)
     if callable(x_init):
         x_init = x_init(layout, modes, grid)
@@ -300,6 +304,8 @@ def build_problem(world: World, entries: list[SkeletonEntry], actions: list[str]
         terms.extend(_physics(world, entries, grid, modes, settings))
     else:
         terms.extend(_hit_directions(world, entries, grid, modes, settings))
+        if clear_strikers:
+            terms.extend(striker_clearances(world, entries, grid, modes))
         terms.extend(_slides_on_tables(world, grid, modes, pinned))
     terms.extend(no_jumps)
     contacts = _intended(world, layout, modes, entries, grid) if _collision_mode(settings, level) != "off" else None
@@ -556,6 +562,31 @@ def _hit_directions(world: World, entries: list[SkeletonEntry], grid: TimeGrid, 
             out.append(DropFromRest("drop from rest", "eq", flight.frames, (s,) * 3, s=s, e=end,
                                     flight_time=float(grid.times[end] - grid.times[s]), gravity=gravity))
     return out
+
+
+def striker_clearances(world: World, entries: list[SkeletonEntry], grid: TimeGrid, modes: ModePlan
+                       ) -> list[Clearance]:
+    """At levels without velocities, every striker clear of the table its target rests or slides on
+    at the blow (`Clearance`)."""
+    if grid.order == 2:
+        return []
+    out = []
+    for e in entries:
+        s = grid.slice_of(e.start)
+        support = _support(world, modes, e.frames[1], s - 1) if e.symbol == "impulse" and s >= 1 else None
+        if support is not None:
+            a, b = world.shape(e.frames[0]), world.shape(support)
+            out.append(Clearance("striker clear of the support", "ineq", (e.frames[0], support), (s,),
+                                 query=DistanceQuery(a.geometry, b.geometry, 1e-8), as_margin=True))
+    return out
+
+
+def _support(world: World, modes: ModePlan, frame: str, s: int) -> str | None:
+    """The shape an object rests or slides on at slice s (its table), or None if it is held or flies."""
+    seg = modes.segment_at(frame, s) if s >= 0 else None
+    if seg is None or seg.kind not in ("stableOn", "dynamicOn", "initial") or seg.parent is None:
+        return None
+    return seg.parent if seg.parent in world.scene.frames and world.scene.frames[seg.parent].shape else None
 
 
 def _striker_approach(modes: ModePlan, grid: TimeGrid, frames: tuple[str, ...], s: int, core: tuple,

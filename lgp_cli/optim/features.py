@@ -231,6 +231,17 @@ class Distance(Term):
 
 
 @dataclass(repr=False)
+class Clearance(Distance):
+    """Shapes A and B apart at keyframes, which check no collisions: a striker clear of the table its
+    target rests or slides on (rows −d <= 0, `as_margin`). A blow from below the target's centre, which
+    a steep flight needs, otherwise passes the keyframe levels with the striker inside the table, and
+    only the path level finds it out (06: a box 7 cm deep in the table to knock the ball onto the
+    bucket, 5 s per path bound). The solve leaves it out and adds it where its solution violates it
+    (`optim.solve`): from the start, even where it never binds, it moved 06's plan off the basin whose
+    path holds in 4 s."""
+
+
+@dataclass(repr=False)
 class OnSurface(Term):
     """B stays upright at resting height on T's top plane: z of B in T = h; B's z axis ⟂ T's plane."""
 

@@ -30,6 +30,7 @@ from .build import (
     hard_collisions,
     hits_off_normal,
     penalty_overlap,
+    striker_clearances,
 )
 from .evaluation import PathKinematics
 from .features import SHARP_ROUNDING, Impulse, ImpulseEnergy
@@ -385,13 +386,24 @@ def _solve_level(world: World, entries: list[SkeletonEntry], names: list[str], l
             result = replace(result2, status=result2.status + ", a landed piece turned half a turn")
         result = replace(result, seconds=result.seconds + result2.seconds,
                          iterations=result.iterations + result2.iterations)
+    clear = result.feasible and bool(_violated(problem, striker_clearances(world, entries, problem.grid,
+                                                                         problem.modes), x, budget().tolerance))
+    if clear:  # the rows join only now: any change of the rows, even one that never binds, perturbs
+        # the solve's rounding, and 06's six-action path holds from one sequence solution, not its neighbours
+        seconds, iterations = result.seconds, result.iterations
+        keep = keep | frozenset(problem.watched)
+        problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep,
+                                clear_strikers=True)
+        x, result, multipliers = _solve_sharp(problem, level, x, budget, multipliers)
+        result = replace(result, seconds=result.seconds + seconds, iterations=result.iterations + iterations)
     for _ in range(3):  # pairs pruned from the start guess may come close: watch them and continue
         missed = collisions_missed(world, problem, x, settings, level) if result.feasible else {}
         if not missed:
             break
         keep = keep | frozenset(missed) | frozenset(problem.watched)
         seconds, iterations = result.seconds, result.iterations
-        problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep)
+        problem = build_problem(world, entries, names, level, settings, x_init=x, keep_pairs=keep,
+                                clear_strikers=clear)
         x, result, multipliers = _solve_sharp(problem, level, x, budget, multipliers, sharpened=True)
         result = replace(result, seconds=result.seconds + seconds, iterations=result.iterations + iterations)
     else:
@@ -483,7 +495,8 @@ def _solve_sharp(problem: Problem, level: str, x0: np.ndarray, budget, warm, sha
 
 
 def _violated(problem: Problem, terms: list, x: np.ndarray, tolerance: float) -> list:
-    """The inequality terms among `terms` that x violates by more than `tolerance`."""
+    """The inequality terms among `terms` (the problem's, or built on its layout) that x violates by
+    more than `tolerance`."""
     if not terms:
         return []
     pk = PathKinematics(problem.layout, x)
