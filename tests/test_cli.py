@@ -128,15 +128,16 @@ def test_a_domain_sets_phase_durations_and_the_command_line_overrides_them(tmp_p
     assert plan["trajectory"]["times"] == pytest.approx([0.0, 2.5, 3.2])
 
 
-def test_a_sequence_level_that_leaves_a_box_inside_the_table_says_how_deep(tmp_path: Path):
-    """06's blow from under the ball: the sequence level's collision penalty leaves the box centimetres
+def test_a_sequence_level_that_leaves_a_tool_inside_the_table_says_how_deep(tmp_path: Path):
+    """hook-long-tip's pull: the sequence level's collision penalty leaves the hook's tip centimetres
     inside the table; `lgp solve` prints it on the level's line and writes it to plan.json."""
-    out = tmp_path / "hit"
-    result = run("solve", SCENES / "tool_use" / "problem-06.g", DOMAINS / "tool_use.g", "--skeleton",
-                 "(grasp baxterL box) (hit box blueBall) (place3 blueBall bucket)", "--level", "sequence", "-o", out)
+    out = tmp_path / "pull"
+    result = run("solve", SCENES / "creation" / "hook-long-tip.g", DOMAINS / "tool_creation.g", "--skeleton",
+                 "(grasp baxterL stick) (attach stickEnd tipBase baxterL) (push stickTip redBall table1) "
+                 "(grasp baxterR redBall)", "--level", "sequence", "-o", out)
     assert result.exit_code == 0, result.output
     line = next(line for line in result.output.splitlines() if line.startswith("sequence"))
     assert "shapes overlap" in line
     levels = json.loads((out / "plan.json").read_text())["levels"]
-    assert levels[0]["overlap"] == 0.0 and levels[1]["overlap"] > 0.05
+    assert levels[0]["overlap"] == 0.0 and levels[1]["overlap"] > 0.02
     assert f"{100 * levels[1]['overlap']:.1f} cm" in line
