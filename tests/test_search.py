@@ -479,13 +479,36 @@ def test_a_skeleton_that_returns_to_a_logic_state_it_met_ranks_two_steps_deeper(
     assert (placed_back.revisits, handed_back.revisits, handed_on.revisits) == (1, 1, 0)
     goals = search._pose
     assert [search.rank(g) for g in goals] == sorted(search.rank(g) for g in goals)
-    loopy_four = [i for i, g in enumerate(goals) if g.depth == 4 and g.revisits]
-    straight_five = [i for i, g in enumerate(goals) if g.depth == 5 and not g.revisits]
+    loopy_four = [i for i, g in enumerate(goals) if g.depth == 4 and g.revisits and not g.launches]
+    straight_five = [i for i, g in enumerate(goals) if g.depth == 5 and not g.revisits and not g.launches]
     assert loopy_four and straight_five and max(straight_five) < min(loopy_four)
     scene = load_scene(SCENES / "tool_use" / "problem-01.g")  # a push changes no fact: no loop
     problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
     search = Search(problem.logic, problem.start, World(scene), "p01", "tool_use", SearchOptions())
     assert _walk(search, "(grasp baxterR stick)", "(push stickTip redBall table1)").revisits == 0
+
+
+def test_a_tool_thrown_or_a_piece_struck_ranks_two_steps_deeper_but_the_goals_own_object_does_not():
+    """awkward-folded-sticks: throwing a stick, or striking the piece broken off it, sets an object the
+    goal does not name moving, and ranks the node two steps deeper, so that the six-action plan that
+    breaks, lands and attaches the piece comes before such goals of five; the landing, the attach and
+    the push add nothing. 05's ball thrown into the bucket and 06's ball struck are the goal's own."""
+    scene = load_scene(SCENES / "obstacles" / "awkward-folded-sticks.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    search = Search(problem.logic, problem.start, World(scene), "afs", "tool_creation", SearchOptions())
+    thrown = _walk(search, "(grasp baxterR shaftA)", "(throw baxterR shaftA)", "(hitSlideAndSit shaftA redBall table1)")
+    struck = _walk(search, "(grasp baxterR shaftA)", "(break endA baseB baxterR)", "(hit shaftA baseB)",
+                   "(hitSlideAndSit baseB redBall table1)", "(grasp baxterL redBall)")
+    plan = _walk(search, "(grasp baxterL shaftA)", "(break endA baseB baxterL)", "(place3 baseB table1)",
+                 "(attach endA baseB baxterL)", "(push shaftB redBall table1)", "(grasp baxterR redBall)")
+    assert (thrown.launches, struck.launches, plan.launches) == (1, 1, 0)
+    assert search.rank(thrown) == (thrown.depth + 2, thrown.id) and search.rank(plan) == (6, plan.id)
+    assert struck.terminal and plan.terminal and struck.depth == 5 and search.rank(plan) < search.rank(struck)
+    assert _p05_hits_and_throw()[3].launches == 0  # the ball thrown into the bucket
+    scene = load_scene(SCENES / "tool_use" / "problem-06.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p06", "tool_use", SearchOptions())
+    assert _walk(search, "(grasp baxterR box)", "(hitSlide box blueBall table1)").launches == 0
 
 
 def test_symbolic_expansion_pauses_while_bounds_are_computed_and_enough_goals_wait(monkeypatch):

@@ -37,6 +37,11 @@ PATIENCE = 4  # pose bounds a suspect path candidate waits for, per unit of evid
 LOOP_RANK = 2  # a step back to a logic state met earlier on the path (not the one it starts from: a push
 # changes no fact) ranks its node this much deeper: such a skeleton does symbolically what a shorter
 # one does (place the box, grasp it again), and on 06 two of three six-action goals have one
+LAUNCH_RANK = 2  # a decision that sets an object the goal does not name moving by force (a tool thrown, a
+# piece struck) ranks its node this much deeper: no plan found on our scenes has one (awkward-folded-sticks:
+# two thirds of the goals of depth 5 threw a stick or struck a piece broken off, each a wreck on the path),
+# and the break-then-attach plans of six actions waited behind them
+LAUNCHES = {"throw": 1, "hit": 1, "hitSlide": 1, "hitSlideAndSit": 1}  # rules and their launched object's argument
 TAKE_HOLD = {"grasp": 2, "graspSlide": 2, "handover": 3}  # rules that only change who holds what, with the
 # number of their leading arguments (grippers, object) that a later decision must name for it to serve
 CLOSE_CALL = 10.0  # a path bound that ran out of time with every violation within this many tolerances was
@@ -149,6 +154,8 @@ class Search:
         model = world.model
         self._robot = frozenset(name for i, name in enumerate(model.names) if robot_of(model, i) is not None)
         self._start = 0.0
+        self._goal_ids = frozenset(logic.ids[t] for rule in logic.domain.quit_rules for lit in rule.pre
+                                   for t in lit.terms if t not in rule.variables and t in logic.ids)
 
     # -- bounds --------------------------------------------------------------------------
     def _bound(self, node: Node, levels: tuple[str, ...], solver: SolverOptions | None = None) -> Plan:
@@ -323,7 +330,8 @@ class Search:
                 self.stats.reordered += 1
                 continue
             child = Node(next(self.counter), node, succ, succ.state, node.depth + 1,
-                         node.revisits + (not succ.quit and succ.state.untagged() in visited))
+                         node.revisits + (not succ.quit and succ.state.untagged() in visited),
+                         node.launches + self._launches(succ.decision))
             node.children.append(child)
             self.stats.nodes += 1
             idle = self._idle_hold(child) if child.terminal else None
@@ -351,10 +359,16 @@ class Search:
                 return str(decision)
         return None
 
+    def _launches(self, decision: Decision) -> bool:
+        """Whether the decision sets an object the goal does not name moving by force (`LAUNCH_RANK`)."""
+        k = LAUNCHES.get(decision.rule)
+        return k is not None and self.logic.ids.get(decision.args[k]) not in self._goal_ids
+
     @staticmethod
     def rank(node: Node) -> tuple[int, int]:
-        """Breadth first, a loop counting LOOP_RANK steps deeper; then creation order."""
-        return node.depth + LOOP_RANK * node.revisits, node.id
+        """Breadth first, a loop counting LOOP_RANK steps deeper and a launch LAUNCH_RANK; then creation
+        order."""
+        return node.depth + LOOP_RANK * node.revisits + LAUNCH_RANK * node.launches, node.id
 
     def _expand_some(self, busy: bool) -> bool:
         """Up to EXPANSIONS_PER_ROUND symbolic expansions by `rank`; none while bounds are being
