@@ -154,8 +154,8 @@ class Search:
         model = world.model
         self._robot = frozenset(name for i, name in enumerate(model.names) if robot_of(model, i) is not None)
         self._start = 0.0
-        self._goal_ids = frozenset(logic.ids[t] for rule in logic.domain.quit_rules for lit in rule.pre
-                                   for t in lit.terms if t not in rule.variables and t in logic.ids)
+        self._goal_objects = frozenset(t for rule in logic.domain.quit_rules for lit in rule.pre
+                                       for t in lit.terms[1:] if t not in rule.variables)  # (held redBall): redBall
 
     # -- bounds --------------------------------------------------------------------------
     def _bound(self, node: Node, levels: tuple[str, ...], solver: SolverOptions | None = None) -> Plan:
@@ -362,7 +362,7 @@ class Search:
     def _launches(self, decision: Decision) -> bool:
         """Whether the decision sets an object the goal does not name moving by force (`LAUNCH_RANK`)."""
         k = LAUNCHES.get(decision.rule)
-        return k is not None and self.logic.ids.get(decision.args[k]) not in self._goal_ids
+        return k is not None and decision.args[k] not in self._goal_objects
 
     @staticmethod
     def rank(node: Node) -> tuple[int, int]:
