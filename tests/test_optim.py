@@ -600,6 +600,7 @@ def test_a_tool_that_comes_to_its_blow_from_the_far_side_is_drawn_back_to_swing_
     from functools import partial
 
     from lgp_cli.optim import solve
+    from lgp_cli.optim.build import build_layout_for
     from lgp_cli.optim.evaluation import PathKinematics
     from lgp_cli.optim.features import ImpulseEnergy
     from lgp_cli.optim.swing import wound_up
@@ -611,13 +612,18 @@ def test_a_tool_that_comes_to_its_blow_from_the_far_side_is_drawn_back_to_swing_
         return term.evaluate(pk)[0][0], term.blow(u, dvb)[0]
 
     def path_guess(problem_file: str, skeleton: str):
-        """The path problem on the start guess from a solved sequence level, as `lgp solve` builds it."""
+        """The path problem on the start guess from the solved keyframe levels, as `lgp solve` builds it
+        (the sequence level continues the pose level's solution and multipliers)."""
         world, steps = world_and_steps(problem_file, skeleton)
         entries, names = build_skeleton([s.geometry for s in steps]), [s.decision.rule for s in steps]
-        sequence, x, result, _ = solve._solve_level(world, entries, names, "sequence", Settings(), SolverOptions(),
-                                                    None, lambda: SolverOptions())
-        assert result.feasible
-        return build_problem(world, entries, names, "path", Settings(), x_init=partial(solve.transfer, sequence, x))
+        plan = solve.optimize_skeleton(world, problem_file, "tool_use.g", [str(s.decision) for s in steps],
+                                       [s.geometry for s in steps], levels=("pose", "sequence"),
+                                       options=SolverOptions.as_lgp_solve(), build_up=True)
+        assert [r.feasible for r in plan.levels] == [True, True]
+        grid, modes, layout = build_layout_for(world, entries, names, "sequence", Settings())
+        sequence = solve._Variables(layout, modes, grid)
+        return build_problem(world, entries, names, "path", Settings(),
+                             x_init=partial(solve.transfer, sequence, plan.solutions["sequence"]))
 
     problem = path_guess("problem-06.g", KNOCK)
     row, blow = energy_row(problem, problem.layout.x0)

@@ -39,8 +39,8 @@ LOOP_RANK = 2  # a step back to a logic state met earlier on the path (not the o
 # one does (place the box, grasp it again), and on 06 two of three six-action goals have one
 LAUNCH_RANK = 2  # a decision that sets an object the goal does not name moving by force (a tool thrown, a
 # piece struck) ranks its node this much deeper: no plan found on our scenes has one (awkward-folded-sticks:
-# two thirds of the goals of depth 5 threw a stick or struck a piece broken off, each a wreck on the path),
-# and the break-then-attach plans of six actions waited behind them
+# two thirds of the goals of depth 5 threw a stick or struck a piece broken off, each a wreck on the path,
+# and its break-then-attach plan of six actions waited behind them); a ranking, not a pruning (README)
 LAUNCHES = {"throw": 1, "hit": 1, "hitSlide": 1, "hitSlideAndSit": 1}  # rules and their launched object's argument
 TAKE_HOLD = {"grasp": 2, "graspSlide": 2, "handover": 3}  # rules that only change who holds what, with the
 # number of their leading arguments (grippers, object) that a later decision must name for it to serve
