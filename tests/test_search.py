@@ -511,6 +511,41 @@ def test_a_tool_thrown_or_a_piece_struck_ranks_two_steps_deeper_but_the_goals_ow
     assert _walk(search, "(grasp baxterR box)", "(hitSlide box blueBall table1)").launches == 0
 
 
+def test_a_goal_whose_decisions_on_the_goals_objects_failed_elsewhere_waits_until_one_of_them_holds():
+    """06: the ball struck from rest straight at the bucket fails at the pose level after the box is
+    grasped; the same two decisions on the ball after the box is grasped by its side wait
+    (GOAL_CHAIN_RANK per failure) behind a goal of the same depth made later, until a goal with those
+    decisions on the ball holds at the pose level."""
+    from lgp_cli.optim.result import Plan
+    from lgp_cli.search.mbts import GOAL_CHAIN_RANK
+
+    scene = load_scene(SCENES / "tool_use" / "problem-06.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p06", "tool_use", SearchOptions(max_depth=4))
+    land = "(place3 blueBall bucket)"
+    failed = _walk(search, "(grasp baxterL box)", "(hit box blueBall)", land)
+    waits = _walk(search, "(graspSlide baxterL box table1)", "(hit box blueBall)", land)
+    other = _walk(search, "(graspSlide baxterL box table1)", "(hitSlide box blueBall table1)",
+                  "(grasp baxterR blueBall)")
+    held = _walk(search, "(grasp baxterR box)", "(handover baxterR box baxterL)", "(hit box blueBall)", land)
+    assert search._goal_chain(waits) == search._goal_chain(failed) == ("(hit box blueBall)", land) != \
+        search._goal_chain(other)
+    assert search.rank(waits) < search.rank(other)
+    pose = ("pose",)
+
+    def bound(node: Node, feasible: bool) -> None:
+        result = LevelResult("pose", feasible, "", 1.0, 0.0 if feasible else 0.05, 0.0, 10, 0.1, 1e-3)
+        search._apply(node, pose, Plan("p06", "tool_use", node.skeleton(), (), levels=[result]))
+
+    bound(failed, False)
+    search._pose = [waits, other]
+    assert search._chain_evidence(waits) == 1 and search._next_pose() == (other, pose)
+    assert search.rank(held)[0] == search.rank(waits)[0] + 1 < search.rank(waits)[0] + GOAL_CHAIN_RANK
+    bound(held, True)
+    search._pose = [waits, other]
+    assert search._chain_evidence(waits) == 0 and search._next_pose() == (waits, pose)
+
+
 def test_symbolic_expansion_pauses_while_bounds_are_computed_and_enough_goals_wait(monkeypatch):
     """While bounds are in flight and POSE_BACKLOG goals wait for pose bounds, the search process does
     not expand further (it would take a core from the workers for goals that wait behind these); with

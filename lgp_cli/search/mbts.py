@@ -41,6 +41,13 @@ LAUNCH_RANK = 2  # a decision that sets an object the goal does not name moving 
 # piece struck) ranks its node this much deeper: no plan found on our scenes has one (awkward-folded-sticks:
 # two thirds of the goals of depth 5 threw a stick or struck a piece broken off, each a wreck on the path,
 # and its break-then-attach plan of six actions waited behind them); a ranking, not a pruning (README)
+GOAL_CHAIN_RANK = 2  # a goal skeleton whose decisions on the goal's objects are those of goals whose pose
+# bounds all failed ranks this much deeper for each of those failures: on 06 the ball struck from rest
+# straight at the bucket fails at the pose level whatever the box does before the blow (grasped by
+# either arm, handed over, placed and grasped again), and those variants took 46 of its 64 goal pose
+# bounds (26.6 of 37.1 s of worker time) before the plan; no goal pose bound that holds came after
+# such failures on the shipped scenes' search trees but the thrown pieces' on awkward-folded-sticks
+# (README). A ranking, not a pruning; one feasible goal pose bound of the same chain ends it
 LAUNCHES = {"throw": 1, "hit": 1, "hitSlide": 1, "hitSlideAndSit": 1}  # rules and their launched object's argument
 TAKE_HOLD = {"grasp": 2, "graspSlide": 2, "handover": 3}  # rules that only change who holds what, with the
 # number of their leading arguments (grippers, object) that a later decision must name for it to serve
@@ -133,6 +140,8 @@ class Search:
         self._expand: list[tuple[int, int, Node]] = [(0, 0, self.root)]  # heap by (rank, creation)
         self._pose: list[Node] = []  # goal nodes whose skeleton awaits its pose bounds, by (rank, creation)
         self._goal_failed: dict[int, LevelResult] = {}  # goal id -> its own failed pose bound
+        self._chain_failed: Counter = Counter()  # goal chain (`_goal_chain`) -> its goals' failed pose bounds
+        self._chain_held: set[tuple[str, ...]] = set()  # goal chains with a feasible goal pose bound
         self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
         self._path: list[tuple[float, Node]] = []  # (sequence cost, node): path candidates (`_pop_path`)
@@ -398,7 +407,11 @@ class Search:
 
     def _next_pose(self) -> tuple[Node, tuple[str, ...]] | None:
         """The next pose bound of the goal queue; goals decided meanwhile leave it."""
+        best, best_rank = None, 0
         for node in list(self._pose):
+            rank = self.rank(node)[0]
+            if best is not None and rank >= best_rank:
+                break  # the queue is sorted by rank, and the goal chain's evidence only adds to it
             if node.infeasible or ("pose" in node.results and node.id not in self._goal_failed):
                 self._pose.remove(node)
                 continue
@@ -411,8 +424,20 @@ class Search:
                 else:
                     node.infeasible, node.why = True, _reason(result)
             elif target.id not in self._busy:
-                return target, ("pose",)
-        return None
+                if target is node:  # the goal's own bound (its prefixes' bounds find where it fails)
+                    rank += GOAL_CHAIN_RANK * self._chain_evidence(node)
+                if best is None or rank < best_rank:
+                    best, best_rank = target, rank
+        return None if best is None else (best, ("pose",))
+
+    def _goal_chain(self, node: Node) -> tuple[str, ...]:
+        """The decisions of node's skeleton that name an object of the goal (`GOAL_CHAIN_RANK`)."""
+        return tuple(n.decision for n in node.path() if not self._goal_objects.isdisjoint(n.step.decision.args))
+
+    def _chain_evidence(self, node: Node) -> int:
+        """Failed goal pose bounds of node's goal chain, none once one of them held (`GOAL_CHAIN_RANK`)."""
+        chain = self._goal_chain(node)
+        return 0 if chain in self._chain_held else self._chain_failed[chain]
 
     def _pose_target(self, goal: Node) -> Node | None:
         """The next pose bound for a goal skeleton: the whole skeleton first (its solution shows every
@@ -507,6 +532,12 @@ class Search:
                      and self._solver_for(node, levels).max_seconds < self.options.solver.max_seconds)
         self.stats.computed[level] += 1
         self._poses_since_path = 0 if level == "path" else self._poses_since_path + (level == "pose")
+        if level == "pose" and node.terminal:
+            chain = self._goal_chain(node)
+            if ok:
+                self._chain_held.add(chain)
+            else:
+                self._chain_failed[chain] += 1
         self._paths_applied += level == "path"
         if undecided:
             self.stats.retried += 1
