@@ -1009,11 +1009,13 @@ def test_a_path_that_ran_out_of_time_resumes_where_it_stopped(throw_setup):
     world, steps = throw_setup
     args = (world, "p05", "d", [str(s.decision) for s in steps], [s.geometry for s in steps])
     keyframes = optimize_skeleton(*args, levels=("pose", "sequence"), options=SolverOptions.as_lgp_solve())
-    short = optimize_skeleton(*args, options=SolverOptions.as_lgp_solve(max_seconds=0.5), earlier=keyframes)
+    fresh = optimize_skeleton(*args, options=SolverOptions.as_lgp_solve(), earlier=keyframes)
+    # a third of the time the whole path takes on this machine: cut short whatever the machine's speed
+    limit = fresh.levels[-1].seconds / 3
+    short = optimize_skeleton(*args, options=SolverOptions.as_lgp_solve(max_seconds=limit), earlier=keyframes)
     assert short.levels[-1].timed_out and isinstance(short.resume, PathResume) and short.resume.guess == 0
     assert np.array_equal(short.resume.x, short.solutions["path"])
     resumed = optimize_skeleton(*args, options=SolverOptions.as_lgp_solve(), earlier=short)
-    fresh = optimize_skeleton(*args, options=SolverOptions.as_lgp_solve(), earlier=keyframes)
     assert resumed.feasible and fresh.feasible and resumed.resume is None
     assert resumed.levels[-1].iterations < fresh.levels[-1].iterations
 
