@@ -734,6 +734,26 @@ def test_a_contact_is_not_intended_the_slice_before_it_begins():
     assert frozenset(("table1", "stick")) in intended[grasp]  # lift-off: it has not moved yet
 
 
+def test_a_pushed_object_lifted_by_a_grasp_leaves_its_table_at_the_grasp_as_from_rest():
+    """05: the ball slides on its table through the push (onSurface up to the grasp) and may still
+    touch it at the grasp's own slice, the lift-off, but not one slice into the grasp, as with an
+    object grasped from rest (pushed twice, then grasped and thrown, the ball cut 4 mm into the table
+    there, and `lgp verify` rejected the plan)."""
+    from lgp_cli.optim.build import _intended, build_layout_for
+
+    world, steps = world_and_steps("problem-05.g", "(grasp baxterR stick) (push stick blueBall table1) "
+                                   "(grasp baxterL blueBall) (throw baxterL blueBall) (place3 blueBall bucket)")
+    entries = build_skeleton([s.geometry for s in steps])
+    grid, modes, layout = build_layout_for(world, entries, [s.decision.rule for s in steps], "path", Settings())
+    intended, _ = _intended(world, layout, modes, entries, grid)
+    push, take = grid.keyframes[1], grid.keyframes[2]
+    table_ball = frozenset(("table1", "blueBall"))
+    assert all(table_ball in intended[s] for s in range(push, take + 1))
+    assert table_ball not in intended[take + 1]
+    stick, table_stick = grid.keyframes[0], frozenset(("table1", "stick"))
+    assert table_stick in intended[stick] and table_stick not in intended[stick + 1]
+
+
 def test_intended_contacts_cover_the_support_but_not_its_other_objects():
     """Pushing the ball along table1 lets ball and table touch, never ball and the paper lying on the
     same table (a sibling on the world's link), and a pushed or held ball is watched against it."""

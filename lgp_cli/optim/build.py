@@ -155,7 +155,10 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
     for e in entries:
         if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:
             first = max(grid.slice_of(e.start), 0)
-            last = grid.T - 1 if e.end == OPEN else max(grid.slice_of(e.end), first)
+            # a literal that lasts to a later switch holds up to the slice before it, as a mode segment
+            # does: at the switch the object is in its next mode (05: a ball pushed, then grasped, had
+            # its table excused one slice into the grasp, where it cut 4 mm into the table)
+            last = grid.T - 1 if e.end == OPEN else max(grid.slice_of(e.end) - (e.end > e.start), first)
             add(first, last, e.symbol not in ("touch", "impulse"),
                 lambda s, f=e.frames: tuple(_contact_frames(world, layout, s, x) for x in f))
 
