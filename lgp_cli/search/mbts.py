@@ -46,8 +46,9 @@ GOAL_CHAIN_RANK = 2  # a goal skeleton whose decisions on the goal's objects are
 # straight at the bucket fails at the pose level whatever the box does before the blow (grasped by
 # either arm, handed over, placed and grasped again), and those variants took 46 of its 64 goal pose
 # bounds (26.6 of 37.1 s of worker time) before the plan; no goal pose bound that holds came after
-# such failures on the shipped scenes' search trees but the thrown pieces' on awkward-folded-sticks
-# (README). A ranking, not a pruning; one feasible goal pose bound of the same chain ends it
+# such failures on the shipped scenes' search trees but the thrown pieces' on awkward-folded-sticks.
+# On the creation scenes it trades (README: hook-in-line's attach plan then starves in the path
+# queue). A ranking, not a pruning; one feasible goal pose bound of the same chain ends it
 LAUNCHES = {"throw": 1, "hit": 1, "hitSlide": 1, "hitSlideAndSit": 1}  # rules and their launched object's argument
 TAKE_HOLD = {"grasp": 2, "graspSlide": 2, "handover": 3}  # rules that only change who holds what, with the
 # number of their leading arguments (grippers, object) that a later decision must name for it to serve
