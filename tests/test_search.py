@@ -528,8 +528,7 @@ def test_a_goal_whose_decisions_on_the_goals_objects_failed_elsewhere_waits_unti
     other = _walk(search, "(graspSlide baxterL box table1)", "(hitSlide box blueBall table1)",
                   "(grasp baxterR blueBall)")
     held = _walk(search, "(grasp baxterR box)", "(handover baxterR box baxterL)", "(hit box blueBall)", land)
-    assert search._goal_chain(waits) == search._goal_chain(failed) == ("(hit box blueBall)", land) != \
-        search._goal_chain(other)
+    assert waits.goal_chain == failed.goal_chain == ("(hit box blueBall)", land) != other.goal_chain
     assert search.rank(waits) < search.rank(other)
     pose = ("pose",)
 

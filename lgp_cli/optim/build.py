@@ -45,7 +45,7 @@ from .features import (
     Term,
 )
 from .layout import Layout, build_layout
-from .modes import DYNAMIC_KINDS, ModePlan, plan_modes
+from .modes import DYNAMIC_KINDS, ModePlan, entry_slices, plan_modes
 from .nlp import NLP
 from .skeleton import OPEN, SkeletonEntry
 from .timing import TimeGrid, make_grid
@@ -154,12 +154,10 @@ def _intended(world: World, layout: Layout, modes: ModePlan, entries: list[Skele
                                   _group_frames(layout, s, g.frame)))
     for e in entries:
         if e.symbol in ("touch", "impulse", "onSurface", "touchWhile", "inside") and len(e.frames) == 2:
-            first = max(grid.slice_of(e.start), 0)
-            # a literal that lasts to a later switch holds up to the slice before it, as a mode segment
-            # does: at the switch the object is in its next mode (05: a ball pushed, then grasped, had
-            # its table excused one slice into the grasp, where it cut 4 mm into the table)
-            last = grid.T - 1 if e.end == OPEN else max(grid.slice_of(e.end) - (e.end > e.start), first)
-            add(first, last, e.symbol not in ("touch", "impulse"),
+            # spanned as a mode segment is, the switch slice being the lift-off (05: a ball pushed, then
+            # grasped, had its table excused one slice into the grasp, where it cut 4 mm into the table)
+            first, last = entry_slices(grid, e)
+            add(first, max(last, first), e.symbol not in ("touch", "impulse"),
                 lambda s, f=e.frames: tuple(_contact_frames(world, layout, s, x) for x in f))
 
     def pairs(groups: list) -> set[frozenset]:

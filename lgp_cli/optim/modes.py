@@ -43,6 +43,14 @@ def _switch(world: World, entry: SkeletonEntry) -> Switch:
     raise ValueError(f"'{entry.symbol}' is not a mode")  # pragma: no cover - vocabulary guarantees
 
 
+def entry_slices(grid: TimeGrid, entry: SkeletonEntry) -> tuple[int, int]:
+    """The first and last slice of an entry that lasts to a later switch: from its start up to the slice
+    before that switch, where the object is in its next mode (to the last slice if it stays open);
+    last < first for an instantaneous literal."""
+    first = max(grid.slice_of(entry.start), 0)
+    return first, grid.T - 1 if entry.end == OPEN else grid.slice_of(entry.end) - 1
+
+
 def plan_modes(world: World, entries: list[SkeletonEntry], grid: TimeGrid) -> ModePlan:
     switches: list[tuple[int, Switch]] = []
     segments: list[ModeSegment] = []
@@ -50,8 +58,7 @@ def plan_modes(world: World, entries: list[SkeletonEntry], grid: TimeGrid) -> Mo
     for entry in entries:
         if entry.kind is not GeoKind.MODE:
             continue
-        start = max(grid.slice_of(entry.start), 0)
-        end = grid.T - 1 if entry.end == OPEN else grid.slice_of(entry.end) - 1
+        start, end = entry_slices(grid, entry)
         if start > grid.T - 1 or end < start:
             continue
         frame = entry.subject

@@ -141,7 +141,7 @@ class Search:
         self._expand: list[tuple[int, int, Node]] = [(0, 0, self.root)]  # heap by (rank, creation)
         self._pose: list[Node] = []  # goal nodes whose skeleton awaits its pose bounds, by (rank, creation)
         self._goal_failed: dict[int, LevelResult] = {}  # goal id -> its own failed pose bound
-        self._chain_failed: Counter = Counter()  # goal chain (`_goal_chain`) -> its goals' failed pose bounds
+        self._chain_failed: Counter = Counter()  # goal chain (`Node.goal_chain`) -> its goals' failed pose bounds
         self._chain_held: set[tuple[str, ...]] = set()  # goal chains with a feasible goal pose bound
         self._busy: set[int] = set()  # nodes whose bound is being computed
         self._seq: list = []
@@ -341,7 +341,8 @@ class Search:
                 continue
             child = Node(next(self.counter), node, succ, succ.state, node.depth + 1,
                          node.revisits + (not succ.quit and succ.state.untagged() in visited),
-                         node.launches + self._launches(succ.decision))
+                         node.launches + self._launches(succ.decision),
+                         node.goal_chain + self._on_goal_objects(succ.decision))
             node.children.append(child)
             self.stats.nodes += 1
             idle = self._idle_hold(child) if child.terminal else None
@@ -368,6 +369,10 @@ class Search:
             if not any(self.logic.ids.get(a) in mine for later in path[i + 1:] for a in later.step.decision.args):
                 return str(decision)
         return None
+
+    def _on_goal_objects(self, decision: Decision) -> tuple[str, ...]:
+        """The decision, if it names an object of the goal (`Node.goal_chain`)."""
+        return () if self._goal_objects.isdisjoint(decision.args) else (str(decision),)
 
     def _launches(self, decision: Decision) -> bool:
         """Whether the decision sets an object the goal does not name moving by force (`LAUNCH_RANK`)."""
@@ -431,13 +436,9 @@ class Search:
                     best, best_rank = target, rank
         return None if best is None else (best, ("pose",))
 
-    def _goal_chain(self, node: Node) -> tuple[str, ...]:
-        """The decisions of node's skeleton that name an object of the goal (`GOAL_CHAIN_RANK`)."""
-        return tuple(n.decision for n in node.path() if not self._goal_objects.isdisjoint(n.step.decision.args))
-
     def _chain_evidence(self, node: Node) -> int:
         """Failed goal pose bounds of node's goal chain, none once one of them held (`GOAL_CHAIN_RANK`)."""
-        chain = self._goal_chain(node)
+        chain = node.goal_chain
         return 0 if chain in self._chain_held else self._chain_failed[chain]
 
     def _pose_target(self, goal: Node) -> Node | None:
@@ -534,11 +535,10 @@ class Search:
         self.stats.computed[level] += 1
         self._poses_since_path = 0 if level == "path" else self._poses_since_path + (level == "pose")
         if level == "pose" and node.terminal:
-            chain = self._goal_chain(node)
             if ok:
-                self._chain_held.add(chain)
+                self._chain_held.add(node.goal_chain)
             else:
-                self._chain_failed[chain] += 1
+                self._chain_failed[node.goal_chain] += 1
         self._paths_applied += level == "path"
         if undecided:
             self.stats.retried += 1

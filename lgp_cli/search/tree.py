@@ -17,6 +17,7 @@ class Node:
     depth: int
     revisits: int = 0  # steps on the path back to a logic state met before on it (a loop: `Search.rank`)
     launches: int = 0  # decisions on the path that set objects the goal does not name moving (`Search.rank`)
+    goal_chain: tuple[str, ...] = ()  # the decisions on the path that name an object of the goal (`GOAL_CHAIN_RANK`)
     children: list[Node] = field(default_factory=list)
     expanded: bool = False
     infeasible: bool = False
