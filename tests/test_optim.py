@@ -206,7 +206,8 @@ def test_a_path_starts_from_the_tool_as_grasped_before_and_then_from_tools_held_
         monkeypatch, problem_file: str, skeleton: str):
     """A path starts with each tool where the coarser level grasped it, and if that fails, with tools
     held as the grasp holds them at home; if both fail, the sequence level is solved again without
-    the pose level's multipliers, and the path once more from there."""
+    the pose level's multipliers, and the path once more from there (the first guess only), then
+    the same with a stiffer collision penalty."""
     from dataclasses import replace
 
     import lgp_cli.optim.solve as solve
@@ -225,8 +226,9 @@ def test_a_path_starts_from_the_tool_as_grasped_before_and_then_from_tools_held_
     monkeypatch.setattr(solve, "_solve_level", path_fails)
     plan = optimize_skeleton(world, "p", "d", [str(s.decision) for s in steps], [s.geometry for s in steps],
                              build_up=True)
-    assert plan.levels[1].feasible and guesses == [False, True, False, True] and sequences == [True, False]
-    assert "the same from the sequence level solved afresh" in plan.levels[-1].status
+    assert plan.levels[1].feasible and guesses == [False, True, False, False] and sequences == [True, False, False]
+    assert plan.levels[-1].status.endswith("; the same from the sequence level solved afresh"
+                                           "; the same from the sequence level solved with a stiffer collision penalty")
 
 
 def test_a_slide_stays_on_its_table_at_the_keyframes():
@@ -681,11 +683,11 @@ def test_a_path_whose_start_guesses_fail_with_no_time_left_to_solve_the_sequence
     plan = optimize_skeleton(world, "problem-05.g", "tool_use.g", actions, geometry, options=options)
     path = plan.levels[-1]
     assert not path.feasible and path.timed_out and plan.resume.guess == solve.AFRESH
-    assert path.status.endswith("no time left for the sequence level solved afresh")
+    assert path.status.endswith("no time left to solve the sequence level again")
 
     began = []
 
-    def optimized(world, scene, domain, actions, geometry, levels, settings, options, earlier, prefix):
+    def optimized(world, scene, domain, actions, geometry, levels, settings, options, earlier, prefix, guesses):
         began.append(([r.level for r in earlier.levels], earlier.multipliers, options.max_seconds))
         held = replace(failed, feasible=True, status="augmented Lagrangian: converged")
         return Plan("p05", "tool_use", tuple(actions), (), levels=[pose, sequence, held])
@@ -696,6 +698,53 @@ def test_a_path_whose_start_guesses_fail_with_no_time_left_to_solve_the_sequence
                               options=SolverOptions(max_seconds=6.0), earlier=plan)
     assert began == [(["pose"], {}, 6.0)]
     assert again.feasible and again.levels[-1].status.endswith(", from the sequence level solved afresh")
+
+
+def test_a_path_that_fails_from_the_sequence_solved_afresh_is_tried_once_more_with_a_stiffer_collision_penalty(
+        monkeypatch):
+    """hook-long-shaft's attach: the path fails from both sequence solutions with the penalty of 1e2
+    (its long shaft into the table), and holds from the one with the stiffer penalty. Both retries
+    start from the pose solution without its multipliers, and grow their path from the first start
+    guess only; a retry that has no time left to begin is undecided and resumed there."""
+    from lgp_cli.optim import solve
+    from lgp_cli.optim.build import PENALTY_WEIGHT, STIFF_PENALTY_WEIGHT
+
+    world, steps = world_and_steps("problem-05.g", THROW)
+    actions, geometry = [str(s.decision) for s in steps], [s.geometry for s in steps]
+    pose, sequence = (LevelResult(level, True, "converged", 1.0, 0.0, 0.0, 20, 0.1, 1e-3)
+                      for level in ("pose", "sequence"))
+    failed = LevelResult("path", False, "augmented Lagrangian: constraints remain violated", 1.0, 0.03, 0.0,
+                         200, 1.0, 1e-3)
+
+    def built_up(*args, **kwargs):
+        plan = Plan("p05", "tool_use", tuple(actions), (), levels=[pose, sequence, failed])
+        plan.solutions["pose"], plan.multipliers["pose"] = np.ones(3), None
+        return plan
+
+    began = []
+
+    def optimized(world, scene, domain, actions, geometry, levels, settings, options, earlier, prefix, guesses):
+        began.append((settings.penalty, earlier.multipliers, guesses))
+        path = replace(failed, feasible=settings.penalty == STIFF_PENALTY_WEIGHT, seconds=1.0)
+        return Plan("p05", "tool_use", tuple(actions), (), levels=[pose, sequence, path],
+                    timings={"path": 1.0})
+
+    monkeypatch.setattr(solve, "_built_up", built_up)
+    monkeypatch.setattr(solve, "_optimize", optimized)
+    plan = optimize_skeleton(world, "problem-05.g", "tool_use.g", actions, geometry,
+                             options=SolverOptions(max_seconds=10.0))
+    assert began == [(PENALTY_WEIGHT, {}, 1), (STIFF_PENALTY_WEIGHT, {}, 1)]
+    assert plan.feasible
+    assert plan.levels[-1].status.endswith(", from the sequence level solved with a stiffer collision penalty")
+
+    began.clear()  # the afresh retry took the time left: the stiff one is undecided, and a retry goes on there
+    plan = optimize_skeleton(world, "problem-05.g", "tool_use.g", actions, geometry,
+                             options=SolverOptions(max_seconds=2.2))
+    assert began == [(PENALTY_WEIGHT, {}, 1)]
+    assert plan.levels[-1].timed_out and plan.resume.guess == solve.STIFF
+    again = optimize_skeleton(world, "problem-05.g", "tool_use.g", actions, geometry,
+                              options=SolverOptions(max_seconds=6.0), earlier=plan)
+    assert began[1:] == [(STIFF_PENALTY_WEIGHT, {}, 1)] and again.feasible
 
 
 def test_a_pair_watched_at_some_slices_is_missed_at_the_others():

@@ -387,6 +387,80 @@ def test_a_path_bound_waits_while_a_sequence_bound_that_may_rank_cheaper_is_comp
     assert [(node, levels[-1]) for node, levels, _ in paths] == [(hit_right, "path")]
 
 
+def test_a_retry_with_nothing_against_it_takes_turns_with_the_cheaper_fresh_candidates():
+    """The right arm's hit ran out of time in retries that say nothing against it; a cheaper hit
+    arrives meanwhile. The retry goes first (the last candidate popped was fresh), then the fresh
+    one, then the retry again: cheaper candidates that keep arriving cannot hold a retry back for ever."""
+    from lgp_cli.optim.result import Plan
+
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
+    levels = ("pose", "sequence", "path")
+    ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
+    late = LevelResult("path", False, "time limit", 9.0, 0.2, 0.0, 100, 5.0, 1e-3, timed_out=True)
+    search._path = [(1.0, hit_right)]
+    assert search._pop_path() == (hit_right, levels)
+    search._apply(hit_right, levels, Plan("p05", "tool_use", hit_right.skeleton(), (), levels=[ok, late]))
+    assert search._evidence(hit_right) == 0
+    hit_left.results["sequence"] = ok
+    search._queue_path(0.5, hit_left)
+    assert search._pop_path() == (hit_right, levels)
+    search._queue_path(1.0, hit_right)  # out of time once more
+    assert search._pop_path() == (hit_left, levels)
+    assert search._pop_path() == (hit_right, levels)
+
+
+def test_a_failure_counts_against_an_objects_chain_only_where_one_of_its_decisions_acts():
+    """hook-in-line: the joined hook's hitSlide failed with the hook's joint into the table, just
+    after the attach. That says nothing of the attach, the only decision on the joint: the push after
+    the same attach has nothing against it. The attach's own touch failing there counts against it."""
+    from lgp_cli.optim.result import Plan, Trajectory, Violation
+
+    scene = load_scene(SCENES / "creation" / "hook-in-line.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    joined = ("(grasp baxterL stick)", "(attach stickEnd tipBase baxterL)")
+    levels = ("pose", "sequence", "path")
+    T = 41  # 10 slices per action, and the start configuration
+    trajectory = Trajectory(np.linspace(0.0, 4.0, T), (), np.zeros((T, 0)), {}, keyframes=(10, 20, 30, 40))
+    for worst, against in ((("collision between slices", ("table1", "stickEnd"), 20, 0.037), 0),
+                           (("touch", ("stickEnd", "tipBase"), 19, 0.02), 1)):
+        search = Search(problem.logic, problem.start, World(scene), "hook-in-line", "tool_creation",
+                        SearchOptions(max_depth=4))
+        hit = _walk(search, *joined, "(hitSlide stickTip redBall table1)", "(grasp baxterR redBall)")
+        push = _walk(search, *joined, "(push stickTip redBall table1)", "(grasp baxterR redBall)")
+        failed = _failed_path(hit, Violation(*worst))
+        search._apply(hit, levels, Plan(failed.scene, failed.domain, failed.actions, (), levels=failed.levels,
+                                        trajectory=trajectory))
+        assert search._evidence(push) == against, worst
+
+
+def test_path_bounds_take_all_the_workers_while_enough_candidates_with_nothing_against_them_wait():
+    """Two workers: with PATH_BACKLOG path candidates and no evidence against any, both take a path
+    bound; with fewer, one does, and the other explores."""
+    from lgp_cli.search.mbts import PATH_BACKLOG
+
+    search, hit_right, hit_left, throw = _p05_hits_and_throw()
+    search.options = replace(search.options, workers=2)
+    ball_hits = [_walk(search, f"(grasp {arm} blueBall)", "(hitSlide blueBall stick table1)",
+                       f"(place {arm} blueBall bucket)") for arm in ("baxterR", "baxterL")]
+    candidates = [hit_right, hit_left, throw, *ball_hits]
+    assert len(candidates) > PATH_BACKLOG
+
+    class Pending:
+        def done(self) -> bool:
+            return False
+
+    class Pool:
+        def submit(self, *args):
+            return Pending()
+
+    for waiting, slots in ((PATH_BACKLOG + 1, 2), (PATH_BACKLOG, 1)):
+        search._busy.clear()
+        search._path = [(float(k), node) for k, node in enumerate(candidates[:waiting])]
+        inflight, paths = deque(), []
+        search._submit(Pool(), inflight, paths)
+        assert len(paths) == slots, waiting
+
+
 def test_path_candidates_with_evidence_against_them_wait_for_pose_bounds_the_more_the_more_evidence():
     """The throw's path ran out of its short first limit once, far from feasible; the hits' rules have
     failed three times.

@@ -2,9 +2,9 @@
 
 Weights (sum-of-squares costs enter as scale = sqrt(weight)): homing 1e-2 on robot joints, control
 cost 1 on joint velocities (pose: none; sequence: between keyframes) or 1e-1 on accelerations (path),
-attach quality (overlap) 1e2, collision penalty 1e2 below a 2 cm margin (sequence), collisions as hard
-inequalities d >= 2 mm (path, unless `collisions` says otherwise). Physics (flight, sliding, impulses)
-exists at the path level only.
+attach quality (overlap) 1e2, collision penalty 1e2 below a 2 cm margin (sequence; 9e2 in a retry),
+collisions as hard inequalities d >= 2 mm (path, unless `collisions` says otherwise). Physics
+(flight, sliding, impulses) exists at the path level only.
 """
 
 from __future__ import annotations
@@ -53,7 +53,8 @@ from .timing import TimeGrid, make_grid
 INSIDE_MARGIN = 0.002  # [m] the gripper point stays this far inside the object's box
 ABOVE_MARGIN = 0.01  # [m]
 PENALTY_MARGIN = 0.02  # [m]
-PENALTY_SCALE = 10.0  # sqrt of the sequence level's collision penalty weight
+PENALTY_WEIGHT = 100.0  # the sequence level's collision penalty
+STIFF_PENALTY_WEIGHT = 900.0  # the same in the retry of a path that failed from shapes the penalty left overlapping
 HARD_MARGIN = 0.002  # [m]
 BROAD_PHASE = 0.01  # [m] hard collision rows farther apart are this far, without a gradient (inactive: above the
 # margin), and skip coal when a lower bound shows it (bounding spheres, boxes, the last query less the motion since)
@@ -69,10 +70,12 @@ class Settings:
     gravity: float = 9.81  # [m/s²]
     durations: dict = field(default_factory=dict)  # action name -> phase duration [s]
     overlap: float = OVERLAP_WEIGHT  # weight of the attach quality cost (a domain's Weights { overlap=… })
+    penalty: float = PENALTY_WEIGHT  # weight of the collision penalty (`optim.solve` stiffens it in a retry)
 
     def as_dict(self) -> dict:
         return {"steps": self.steps, "collisions": self.collisions, "friction": self.friction,
-                "gravity": self.gravity, "durations": dict(self.durations), "overlap": self.overlap}
+                "gravity": self.gravity, "durations": dict(self.durations), "overlap": self.overlap,
+                "penalty": self.penalty}
 
 
 @dataclass
@@ -686,6 +689,6 @@ def _collisions(world: World, layout: Layout, contacts: tuple | None, grid: Time
                                             broad=BROAD_PHASE,
                                             intervals=[intervals[p] for p in keep_p]))
         return terms
-    return [Collisions("collision", "sos", (), slices, scale=PENALTY_SCALE, pairs=pairs, pair_slices=pair_slices,
-                       queries=queries, spheres=spheres, boxes=boxes, margin=PENALTY_MARGIN,
+    return [Collisions("collision", "sos", (), slices, scale=float(np.sqrt(settings.penalty)), pairs=pairs,
+                       pair_slices=pair_slices, queries=queries, spheres=spheres, boxes=boxes, margin=PENALTY_MARGIN,
                        broad=PENALTY_MARGIN)]

@@ -21,6 +21,7 @@ from ..lang.scene import JointType
 from ..lang.vocabulary import GeoLiteral
 from .build import (
     HARD_MARGIN,
+    STIFF_PENALTY_WEIGHT,
     Problem,
     Settings,
     build_layout_for,
@@ -165,56 +166,70 @@ def optimize_skeleton(world: World, scene_path: str, domain_path: str, actions: 
     action, each prefix continuing from the one before: all keyframes at once can end in a local
     minimum (a hit's keyframes pull the tool before it is grasped) that one more action at a time avoids.
     The sequence level continues the pose level's multipliers and penalty; when the path then fails,
-    the sequence level is solved afresh, without them, and the path once more from there, in the time
-    the path level has left: which of the two sequence solutions a path grows from is a matter of
-    luck for a local solver (measured on `benchmarks/skeletons.py`, README). A path that is a wreck
-    (`LevelResult.hopeless`) gets neither."""
+    the sequence level is solved again and the path once more from there (`_retried`)."""
     options = options or SolverOptions()
-    if earlier is not None and isinstance(earlier.resume, PathResume) and earlier.resume.guess == AFRESH:
-        # both start guesses failed in the attempt that ran out of time: on with the sequence level afresh
+    if earlier is not None and isinstance(earlier.resume, PathResume) and earlier.resume.guess in RETRIES:
+        # the attempts before failed in the attempt that ran out of time: on with the retry it had reached
         before = earlier.levels[-1]
         failed = replace(earlier, levels=[*earlier.levels[:-1], replace(
-            before, seconds=0.0, iterations=0, timed_out=False, status=before.status.replace(NO_TIME_FOR_AFRESH, ""))],
+            before, seconds=0.0, iterations=0, timed_out=False, status=before.status.replace(NO_TIME_FOR_RETRY, ""))],
                          timings={**earlier.timings, "path": 0.0, "total": earlier.timings.get("pose", 0.0)})
-        return _from_afresh(world, scene_path, domain_path, actions, geometry, levels, settings, options, failed,
-                            options.max_seconds)
+        return _retried(world, scene_path, domain_path, actions, geometry, levels, settings, options, failed,
+                        earlier.resume.guess)
     plan = _built_up(world, scene_path, domain_path, actions, geometry, levels, settings, options, earlier, prefix,
                      build_up)
-    path = plan.levels[-1] if plan.levels else None
-    if path is None or path.level != "path" or path.feasible or path.timed_out or path.hopeless \
-            or "pose" not in plan.multipliers:
-        return plan
-    # the sequence level continued the pose level's multipliers: solve it afresh too, and the path from there
-    left = options.max_seconds - path.seconds
-    if left < MIN_SECONDS:  # undecided: the time ran out before the last attempt could begin (06's
-        # six actions in a search's 5 s first path bound; only the afresh sequence solution's path holds)
-        plan.levels[-1] = replace(path, timed_out=True, status=path.status + NO_TIME_FOR_AFRESH)
-        plan.resume = PathResume(AFRESH, plan.solutions["pose"], plan.multipliers["pose"], frozenset(), path.seconds,
-                                 max(path.max_eq, path.max_ineq))
-        return plan
-    return _from_afresh(world, scene_path, domain_path, actions, geometry, levels, settings, options, plan, left)
+    return _retried(world, scene_path, domain_path, actions, geometry, levels, settings, options, plan, AFRESH)
 
 
-def _from_afresh(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
-                 geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str], settings: Settings | None,
-                 options: SolverOptions, plan: Plan, left: float) -> Plan:
-    """The sequence level solved afresh from `plan`'s pose solution, without its multipliers, and the
-    path from there in `left` seconds, after `plan`'s path failed from both start guesses."""
+def _retried(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
+             geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str], settings: Settings | None,
+             options: SolverOptions, plan: Plan, retry: int) -> Plan:
+    """`plan`, or, if its path failed from both start guesses, the retries from `retry` on in the time
+    the path level has left: the sequence level solved afresh from the pose solution, without its
+    multipliers (AFRESH), then the same with a stiffer collision penalty (STIFF). Which sequence solution a path grows
+    from is a matter of luck for a local solver (measured on `benchmarks/skeletons.py`, README). A path
+    that is a wreck (`LevelResult.hopeless`) gets none."""
+    settings = settings or Settings()
+    for attempt in RETRIES[RETRIES.index(retry):]:
+        path = plan.levels[-1] if plan.levels else None
+        if path is None or path.level != "path" or path.feasible or path.timed_out or path.hopeless \
+                or "pose" not in plan.multipliers:
+            return plan
+        left = options.max_seconds - path.seconds
+        if left < MIN_SECONDS:  # undecided: the time ran out before the attempt could begin (06's six
+            # actions in a search's 5 s first path bound; only the afresh sequence solution's path holds)
+            plan.levels[-1] = replace(path, timed_out=True, status=path.status + NO_TIME_FOR_RETRY)
+            plan.resume = PathResume(attempt, plan.solutions["pose"], plan.multipliers["pose"], frozenset(),
+                                     path.seconds, max(path.max_eq, path.max_ineq))
+            return plan
+        plan = _retry(world, scene_path, domain_path, actions, geometry, levels, settings, options, plan, left,
+                      attempt)
+    return plan
+
+
+def _retry(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
+           geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str], settings: Settings,
+           options: SolverOptions, plan: Plan, left: float, attempt: int) -> Plan:
+    """The sequence level solved afresh from `plan`'s pose solution, with a stiffer collision penalty
+    if `attempt` is STIFF, and the path from there in `left` seconds, after `plan`'s path failed: from
+    the first start guess only (the paths that held from a retry on `benchmarks/skeletons.py` all
+    held from it, and a search pays for every failed path)."""
     path = plan.levels[-1]
     pose = replace(plan, levels=plan.levels[:1], solutions={"pose": plan.solutions["pose"]}, multipliers={},
                    timings={"pose": plan.timings.get("pose", 0.0)}, resume=None)
-    again = _optimize(world, scene_path, domain_path, actions, geometry, levels, settings,
-                      replace(options, max_seconds=left), pose, None)
+    again = _optimize(world, scene_path, domain_path, actions, geometry, levels,
+                      replace(settings, penalty=STIFF_PENALTY_WEIGHT) if attempt == STIFF else settings,
+                      replace(options, max_seconds=left), pose, None, guesses=1)
     spent = sum(again.timings.get(level, 0.0) for level in ("sequence", "path"))
+    how = RETRY_NAMES[attempt]
     if again.feasible:
         again.levels[-1] = replace(again.levels[-1], seconds=path.seconds + spent, iterations=path.iterations
-                                   + again.levels[-1].iterations, status=again.levels[-1].status
-                                   + ", from the sequence level solved afresh")
+                                   + again.levels[-1].iterations, status=again.levels[-1].status + f", from {how}")
         again.timings["path"] = path.seconds + spent
         again.timings["total"] = plan.timings.get("total", 0.0) + spent
         return again
     plan.levels[-1] = replace(path, seconds=path.seconds + spent, timed_out=again.levels[-1].timed_out,
-                              status=path.status + "; the same from the sequence level solved afresh")
+                              status=path.status + f"; the same from {how}")
     plan.resume = None
     plan.timings["path"] = path.seconds + spent
     plan.timings["total"] = plan.timings.get("total", 0.0) + spent
@@ -222,9 +237,12 @@ def _from_afresh(world: World, scene_path: str, domain_path: str, actions: Seque
 
 
 MIN_SECONDS = 0.5  # a path level's time left below which a further attempt is not begun
-NO_TIME_FOR_AFRESH = "; no time left for the sequence level solved afresh"
-AFRESH = 2  # `PathResume.guess` past the two start guesses: both failed, and a retry goes on at once with
-# the sequence level solved afresh (06's retry otherwise spent 5 s failing them again)
+NO_TIME_FOR_RETRY = "; no time left to solve the sequence level again"
+AFRESH, STIFF = 2, 3  # `PathResume.guess` past the two start guesses: both failed, and a retry goes on at
+# once with the sequence level solved afresh or stiffer (06's retry otherwise spent 5 s failing them again)
+RETRIES = (AFRESH, STIFF)
+RETRY_NAMES = {AFRESH: "the sequence level solved afresh",
+               STIFF: "the sequence level solved with a stiffer collision penalty"}
 
 
 @dataclass(frozen=True)
@@ -272,7 +290,9 @@ def _built_up(world: World, scene_path: str, domain_path: str, actions: Sequence
 
 def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence[str],
               geometry: Sequence[Sequence[GeoLiteral]], levels: Sequence[str], settings: Settings | None,
-              options: SolverOptions | None, earlier: Plan | None, prefix: Plan | None) -> Plan:
+              options: SolverOptions | None, earlier: Plan | None, prefix: Plan | None, guesses: int = 2) -> Plan:
+    """The levels in turn, each from the one before (`optimize_skeleton`); the path level from its
+    first `guesses` start guesses."""
     settings = settings or Settings()
     options = options or SolverOptions()
     entries: list[SkeletonEntry] = build_skeleton(geometry)
@@ -306,7 +326,7 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
         warm = plan.multipliers.get("pose") if level == "sequence" else None
         if level == "path":
             problem, x, result, multipliers, guess, running = _solve_path(
-                world, entries, names, settings, options, prev, budget, earlier.resume if earlier else None)
+                world, entries, names, settings, options, prev, budget, earlier.resume if earlier else None, guesses)
             if result.timed_out and multipliers is not None:
                 plan.resume = PathResume(guess, x, multipliers, frozenset(problem.watched), running.seconds,
                                          max(running.max_eq, running.max_ineq))
@@ -330,14 +350,16 @@ def _optimize(world: World, scene_path: str, domain_path: str, actions: Sequence
 
 
 def _solve_path(world: World, entries: list[SkeletonEntry], names: list[str], settings: Settings,
-                options: SolverOptions, prev, budget, resume: PathResume | None
+                options: SolverOptions, prev, budget, resume: PathResume | None, guesses: int = 2
                 ) -> tuple[Problem, np.ndarray, LevelResult, Multipliers, int, LevelResult]:
     """The path level from the first start guess (`transfer`: tools as the coarser level `prev`
-    grasped them) and, if that fails, the second (tools held as the grasp holds them at home);
+    grasped them) and, if that fails and `guesses` is 2, the second (tools held as the grasp holds
+    them at home);
     `resume` continues an attempt that ran out of time, on its guess and rows. Returns the problem,
     solution, result and multipliers reported, the guess whose solve they come from, and that guess's
     own result (a second guess that ran out of time is reported with the first one's violations)."""
-    guesses = [None] if prev is None else [partial(transfer, *prev), partial(transfer, *prev, held_as_at_home=True)]
+    guesses = [None] if prev is None else \
+        [partial(transfer, *prev), partial(transfer, *prev, held_as_at_home=True)][:guesses]
     k = 0 if resume is None else resume.guess
     resumed = {} if resume is None else {"warm": resume.multipliers, "keep": resume.keep, "x0": resume.x}
     problem, x, result, multipliers = _solve_level(world, entries, names, "path", settings, options, guesses[k],

@@ -25,8 +25,8 @@ from ..kin.world import World
 from ..logic.engine import NO_TAG, Decision, Logic, State, Successor
 from ..optim.build import Settings
 from ..optim.nlp import BOUND_SLACK, SolverOptions
-from ..optim.result import LevelResult, Plan
-from ..optim.solve import AFRESH, optimize_skeleton
+from ..optim.result import LevelResult, Plan, Violation
+from ..optim.solve import RETRIES, optimize_skeleton
 from .tree import Node
 
 EXPANSIONS_PER_ROUND = 25  # symbolic expansions between two applied bounds (a fixed count: deterministic)
@@ -41,6 +41,9 @@ LAUNCH_RANK = 2  # a decision that sets an object the goal does not name moving 
 # piece struck) ranks its node this much deeper: no plan found on our scenes has one (awkward-folded-sticks:
 # two thirds of the goals of depth 5 threw a stick or struck a piece broken off, each a wreck on the path,
 # and its break-then-attach plan of six actions waited behind them); a ranking, not a pruning (README)
+PATH_BACKLOG = 4  # this many path candidates with no evidence against them waiting may take all the workers,
+# not half: on the creation scenes each attach variant's failed path takes 5-10 s, and the one whose path
+# holds (hook-in-line's, hook-long-tip's) waited behind a dozen of them with one path slot (README)
 GOAL_CHAIN_RANK = 2  # a goal skeleton whose decisions on the goal's objects are those of goals whose pose
 # bounds all failed ranks this much deeper for each of those failures: on 06 the ball struck from rest
 # straight at the bucket fails at the pose level whatever the box does before the blow (grasped by
@@ -161,6 +164,7 @@ class Search:
         self._poses_since_path = 0  # pose bounds applied since the last path bound ended (`_pop_path`)
         self._paths_applied = 0  # path bounds applied so far, and when each waiting candidate was queued (`_aged`)
         self._queued_at: dict[int, int] = {}
+        self._retry_last = False  # whether the last path candidate popped was a retry (`_pop_path`)
         model = world.model
         self._robot = frozenset(name for i, name in enumerate(model.names) if robot_of(model, i) is not None)
         self._start = 0.0
@@ -480,7 +484,11 @@ class Search:
         was a close call); and one time-out says little of the rules (a hit's path that needs longer),
         but a pattern whose candidates keep running out of time yields the path slot (two-sticks: ten
         5 s time-outs of struck sticks sliding into the ball held up its attach). The evidence ages
-        while the candidate waits (`_aged`), so that it does not wait for ever.
+        while the candidate waits (`_aged`), so that it does not wait for ever. Retries and fresh
+        candidates take turns: every other time the best retry with no more evidence than the best
+        candidate goes first, or cheaper fresh candidates, arriving all the time, would keep a retry
+        waiting however little was against it (hook-in-line's attach, its first 5 s spent on the
+        start guesses and the sequence level solved afresh, waited 110 s behind untried variants).
 
         `patient`: the best waits while fewer than PATIENCE times its evidence squared pose bounds were
         applied since the last path bound ended (06: a ball struck straight at the bucket, tried
@@ -491,11 +499,25 @@ class Search:
             return None
 
         aged = {e[1].id: self._aged(e[1]) for e in free}
-        best = min(free, key=lambda e: (aged[e[1].id], "sequence" not in e[1].results, e[0], e[1].id))
+
+        def order(e):
+            return aged[e[1].id], "sequence" not in e[1].results, e[0], e[1].id
+
+        best = min(free, key=order)
+        retry = min((e for e in free if e[1].id in self._attempts), key=order, default=None)
+        if retry is not None and not self._retry_last and aged[retry[1].id] <= aged[best[1].id]:
+            best = retry
         if patient and self._poses_since_path < PATIENCE * aged[best[1].id] ** 2:
             return None
         self._path.remove(best)
-        return best[1], ("pose", "sequence", "path")
+        node = best[1]
+        self._retry_last = node.id in self._attempts
+        return node, ("pose", "sequence", "path")
+
+    def _backlog(self) -> bool:
+        """Whether at least PATH_BACKLOG path candidates with no evidence against them wait."""
+        waiting = (e[1] for e in self._path if e[1].id not in self._busy and not e[1].infeasible)
+        return sum(1 for n in waiting if self._aged(n) == 0) >= PATH_BACKLOG
 
     def _aged(self, node: Node) -> int:
         """The evidence against a waiting path candidate less one for every PATH_AGING path bounds
@@ -545,14 +567,18 @@ class Search:
         else:
             (self.stats.feasible if ok else self.stats.infeasible)[level] += 1
         if level == "path" and not ok:
-            blamed = set(result.violations[0].frames) if result.violations else set()
+            worst = result.violations[0] if result.violations else None
+            blamed = set(worst.frames) if worst else set()
             # the robot's own failure (an elbow into the torso, a grasp out of reach) is the arms':
             # it says nothing of the same rules done with the other arm; an object's (a thrown stick
-            # that cannot slide into its hit) holds for the same rules on it whatever else they name
+            # that cannot slide into its hit) holds for the same rules on it whatever else they name,
+            # if one of them acts on it there: a joined hook that grazes the table in the hit after
+            # its attach says nothing of the attach, which is all the joint's chain holds
             mine = bool(blamed & self._robot)
             rules = _pattern(node, self._robot) if mine else _pattern(node)
+            acting = _acting(node, plan, worst)
             chains = _chains(node) + ([] if mine else _chains(node, self._robot))
-            for kind in (rules, *(c for c in chains if c[0] in blamed)):
+            for kind in (rules, *(c for c in chains if c[0] in blamed and (acting is None or c[0] in acting))):
                 if undecided:
                     self._timeouts[kind] += 1
                 else:
@@ -638,17 +664,18 @@ class Search:
     def _submit(self, pool, inflight: deque, paths: list) -> None:
         """Keep the workers busy: several bounds per worker in flight, path bounds on half of the
         workers at most while other bounds wait (they take longest, and the others keep exploring),
-        on all of them when nothing else is left. A path bound waits while a sequence bound is being
-        computed: that one may rank cheaper, and takes a second where a path takes several (07's
-        first sequence bound, a hit, came 1.2 s before its push's; the hit's path took the slot for
-        5.8 s and failed). Unless `ordered`, a path bound does not hold up the results behind it:
-        it runs in its own slot."""
+        on all of them when nothing else is left or PATH_BACKLOG candidates wait. A path bound waits
+        while a sequence bound is being computed: that one may rank cheaper, and takes a second where
+        a path takes several (07's first sequence bound, a hit, came 1.2 s before its push's; the
+        hit's path took the slot for 5.8 s and failed). Unless `ordered`, a path bound does not hold
+        up the results behind it: it runs in its own slot."""
         workers = max(self.options.workers, 1)
         ordered = self.options.ordered or pool is None
         while len(inflight) < workers * (TASKS_PER_WORKER if pool else 1):
             running = len(paths) + sum(1 for _, levels, _ in inflight if levels[-1] == "path")
             ranking = any(levels[-1] == "sequence" for _, levels, _ in inflight)
-            task = self._next_task(allow_path=running < max(workers // 2, 1) and not ranking)
+            slots = workers if self._backlog() else max(workers // 2, 1)
+            task = self._next_task(allow_path=running < slots and not ranking)
             if task is None and running < workers and not inflight:
                 task = self._next_task(allow_path=True)
             if task is None:
@@ -695,11 +722,11 @@ def _said_nothing(plan: Plan, limit: float) -> bool:
     """Whether a path bound that ran out of its `limit` seconds is no evidence against its candidate:
     the start guess it was on was converging (every violation within CLOSE_CALL tolerances) or barely
     tried (it ran less than BARELY_TRIED of the limit, the first guess having failed in the rest), or
-    both start guesses failed and the time ran out before (`resume` AFRESH: the retry goes straight on
-    there) or during (no `resume`) the path from the sequence level solved afresh, an attempt its
-    violations say nothing of (06: only that path holds)."""
+    both start guesses failed and the time ran out before (`resume` in RETRIES: the retry goes straight
+    on there) or during (no `resume`) the path from the sequence level solved again, an attempt its
+    violations say nothing of (06: only the path from the sequence level solved afresh holds)."""
     resume, result = plan.resume, plan.levels[-1]
-    if resume is None or resume.guess == AFRESH:
+    if resume is None or resume.guess in RETRIES:
         return True
     return resume.violation <= CLOSE_CALL * result.tolerance or resume.seconds < BARELY_TRIED * limit
 
@@ -712,6 +739,18 @@ def _abstract(decision: Decision, robot: frozenset[str]) -> str:
 def _pattern(node: Node, robot: frozenset[str] = frozenset()) -> tuple[str, ...]:
     """The rules of node's skeleton, without their arguments but those in `robot`."""
     return tuple(_abstract(n.step.decision, robot) for n in node.path())
+
+
+def _acting(node: Node, plan: Plan, violation: Violation | None) -> frozenset[str] | None:
+    """The arguments of the decision of node's skeleton in whose phase the violation lies on plan's
+    last level (the first decision whose keyframe is not before its slice; the trajectory counts the
+    start configuration as its slice 0), or None if the plan does not say."""
+    keyframes = plan.trajectory.keyframes if plan.trajectory is not None else ()
+    if violation is None or not keyframes:
+        return None
+    decisions = [n.step.decision for n in node.path()]
+    before = sum(k < violation.slice + 1 for k in keyframes)
+    return frozenset(decisions[min(before, len(decisions) - 1)].args)
 
 
 def _chains(node: Node, robot: frozenset[str] | None = None) -> list[tuple[str, tuple[str, ...]]]:
