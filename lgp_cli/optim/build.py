@@ -54,7 +54,7 @@ INSIDE_MARGIN = 0.002  # [m] the gripper point stays this far inside the object'
 ABOVE_MARGIN = 0.01  # [m]
 PENALTY_MARGIN = 0.02  # [m]
 PENALTY_WEIGHT = 100.0  # the sequence level's collision penalty
-STIFF_PENALTY_WEIGHT = 900.0  # the same in the retry of a path that failed from shapes the penalty left overlapping
+STIFF_PENALTY_WEIGHT = 900.0  # the same in the last retry of a path that failed (`optim.solve._retried`)
 HARD_MARGIN = 0.002  # [m]
 BROAD_PHASE = 0.01  # [m] hard collision rows farther apart are this far, without a gradient (inactive: above the
 # margin), and skip coal when a lower bound shows it (bounding spheres, boxes, the last query less the motion since)

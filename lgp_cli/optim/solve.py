@@ -186,9 +186,9 @@ def _retried(world: World, scene_path: str, domain_path: str, actions: Sequence[
              options: SolverOptions, plan: Plan, retry: int) -> Plan:
     """`plan`, or, if its path failed from both start guesses, the retries from `retry` on in the time
     the path level has left: the sequence level solved afresh from the pose solution, without its
-    multipliers (AFRESH), then the same with a stiffer collision penalty (STIFF). Which sequence solution a path grows
-    from is a matter of luck for a local solver (measured on `benchmarks/skeletons.py`, README). A path
-    that is a wreck (`LevelResult.hopeless`) gets none."""
+    multipliers (AFRESH), then the same with a stiffer collision penalty (STIFF). Which sequence
+    solution a path grows from is a matter of luck for a local solver (measured on
+    `benchmarks/skeletons.py`, README). A path that is a wreck (`LevelResult.hopeless`) gets none."""
     settings = settings or Settings()
     for attempt in RETRIES[RETRIES.index(retry):]:
         path = plan.levels[-1] if plan.levels else None
@@ -354,8 +354,7 @@ def _solve_path(world: World, entries: list[SkeletonEntry], names: list[str], se
                 ) -> tuple[Problem, np.ndarray, LevelResult, Multipliers, int, LevelResult]:
     """The path level from the first start guess (`transfer`: tools as the coarser level `prev`
     grasped them) and, if that fails and `guesses` is 2, the second (tools held as the grasp holds
-    them at home);
-    `resume` continues an attempt that ran out of time, on its guess and rows. Returns the problem,
+    them at home); `resume` continues an attempt that ran out of time, on its guess and rows. Returns the problem,
     solution, result and multipliers reported, the guess whose solve they come from, and that guess's
     own result (a second guess that ran out of time is reported with the first one's violations)."""
     guesses = [None] if prev is None else \
