@@ -359,6 +359,18 @@ def test_a_path_that_ran_out_of_time_nearly_feasible_or_barely_tried_is_tried_ag
         assert (search._pop_path() == (hit_right, levels)) is first, (amount, resume)
 
 
+class Pending:
+    """A bound in flight that never finishes (`Search._submit` with a fake pool)."""
+
+    def done(self) -> bool:
+        return False
+
+
+class Pool:
+    def submit(self, *args):
+        return Pending()
+
+
 def test_a_path_bound_waits_while_a_sequence_bound_that_may_rank_cheaper_is_computed():
     """Two workers, one path candidate and another goal's sequence bound in flight: the free slots take
     other bounds, not the path; once the sequence bound is in, the path candidate goes."""
@@ -366,14 +378,6 @@ def test_a_path_bound_waits_while_a_sequence_bound_that_may_rank_cheaper_is_comp
 
     search, hit_right, hit_left, throw = _p05_hits_and_throw()
     search.options = replace(search.options, workers=2)
-
-    class Pending:
-        def done(self) -> bool:
-            return False
-
-    class Pool:
-        def submit(self, *args):
-            return Pending()
 
     search._path = [(1.0, hit_right)]
     inflight = deque([(throw, ("pose", "sequence"), Pending())])
@@ -444,14 +448,6 @@ def test_path_bounds_take_all_the_workers_while_enough_candidates_with_nothing_a
                        f"(place {arm} blueBall bucket)") for arm in ("baxterR", "baxterL")]
     candidates = [hit_right, hit_left, throw, *ball_hits]
     assert len(candidates) > PATH_BACKLOG
-
-    class Pending:
-        def done(self) -> bool:
-            return False
-
-    class Pool:
-        def submit(self, *args):
-            return Pending()
 
     for waiting, slots in ((PATH_BACKLOG + 1, 2), (PATH_BACKLOG, 1)):
         search._busy.clear()

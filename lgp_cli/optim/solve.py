@@ -357,16 +357,16 @@ def _solve_path(world: World, entries: list[SkeletonEntry], names: list[str], se
     them at home); `resume` continues an attempt that ran out of time, on its guess and rows. Returns the problem,
     solution, result and multipliers reported, the guess whose solve they come from, and that guess's
     own result (a second guess that ran out of time is reported with the first one's violations)."""
-    guesses = [None] if prev is None else \
+    starts = [None] if prev is None else \
         [partial(transfer, *prev), partial(transfer, *prev, held_as_at_home=True)][:guesses]
     k = 0 if resume is None else resume.guess
     resumed = {} if resume is None else {"warm": resume.multipliers, "keep": resume.keep, "x0": resume.x}
-    problem, x, result, multipliers = _solve_level(world, entries, names, "path", settings, options, guesses[k],
+    problem, x, result, multipliers = _solve_level(world, entries, names, "path", settings, options, starts[k],
                                                    budget, **resumed)
-    if k + 1 == len(guesses) or result.feasible or result.timed_out or result.hopeless:
+    if k + 1 == len(starts) or result.feasible or result.timed_out or result.hopeless:
         return problem, x, result, multipliers, k, result
     problem2, x2, result2, multipliers2 = _solve_level(world, entries, names, "path", settings, options,
-                                                       guesses[k + 1], budget)
+                                                       starts[k + 1], budget)
     iterations = result.iterations + result2.iterations
     if result2.feasible:
         return problem2, x2, replace(result2, status=result2.status + ", from the second start guess",

@@ -516,8 +516,8 @@ class Search:
 
     def _backlog(self) -> bool:
         """Whether at least PATH_BACKLOG path candidates with no evidence against them wait."""
-        waiting = (e[1] for e in self._path if e[1].id not in self._busy and not e[1].infeasible)
-        return sum(1 for n in waiting if self._aged(n) == 0) >= PATH_BACKLOG
+        clear = (e for e in self._path if e[1].id not in self._busy and not e[1].infeasible and self._aged(e[1]) == 0)
+        return next(itertools.islice(clear, PATH_BACKLOG - 1, None), None) is not None  # counts up to PATH_BACKLOG
 
     def _aged(self, node: Node) -> int:
         """The evidence against a waiting path candidate less one for every PATH_AGING path bounds
@@ -674,7 +674,8 @@ class Search:
         while len(inflight) < workers * (TASKS_PER_WORKER if pool else 1):
             running = len(paths) + sum(1 for _, levels, _ in inflight if levels[-1] == "path")
             ranking = any(levels[-1] == "sequence" for _, levels, _ in inflight)
-            slots = workers if self._backlog() else max(workers // 2, 1)
+            half = max(workers // 2, 1)
+            slots = workers if half <= running < workers and self._backlog() else half  # only asked when it decides
             task = self._next_task(allow_path=running < slots and not ranking)
             if task is None and running < workers and not inflight:
                 task = self._next_task(allow_path=True)
@@ -749,7 +750,7 @@ def _acting(node: Node, plan: Plan, violation: Violation | None) -> frozenset[st
     if violation is None or not keyframes:
         return None
     decisions = [n.step.decision for n in node.path()]
-    before = sum(k < violation.slice + 1 for k in keyframes)
+    before = bisect.bisect_right(keyframes, violation.slice)  # keyframes at trajectory slices up to the violation's
     return frozenset(decisions[min(before, len(decisions) - 1)].args)
 
 
