@@ -114,7 +114,8 @@ def _failed_path(node: Node, *violations):
 def test_a_failed_path_counts_against_skeletons_that_do_the_same_to_the_object_its_worst_violation_names():
     """A ball struck straight at the bucket failed with the ball's flight worst: the same blow and
     landing with the stick handed to the other arm first waits behind the throw; a failure that
-    names only the stick says nothing of the other skeletons' ball."""
+    names only the stick says nothing of the other skeletons' ball. (Both candidates have four
+    actions: of candidates with as much against them, the shorter goes first.)"""
     from lgp_cli.optim.result import Violation
 
     scene = load_scene(SCENES / "tool_use" / "problem-05.g")
@@ -123,7 +124,8 @@ def test_a_failed_path_counts_against_skeletons_that_do_the_same_to_the_object_i
     blow, land = ("(grasp baxterR stick)", "(hit stick blueBall)"), "(place3 blueBall bucket)"
     struck = _walk(search, *blow, land)
     handed_then_struck = _walk(search, blow[0], "(handover baxterR stick baxterL)", blow[1], land)
-    throw = _walk(search, "(grasp baxterL blueBall)", "(throw baxterL blueBall)", land)
+    throw = _walk(search, "(grasp baxterR blueBall)", "(handover baxterR blueBall baxterL)",
+                  "(throw baxterL blueBall)", land)
     levels = ("pose", "sequence", "path")
     search._path = [(1.0, handed_then_struck), (2.0, throw)]
     search._apply(struck, levels, _failed_path(struck, Violation("no jump", ("stick",), 9, 0.1)))
@@ -411,6 +413,38 @@ def test_a_retry_with_nothing_against_it_takes_turns_with_the_cheaper_fresh_cand
     search._queue_path(1.0, hit_right)  # out of time once more
     assert search._pop_path() == (hit_left, levels)
     assert search._pop_path() == (hit_right, levels)
+
+
+def test_of_path_candidates_with_nothing_against_them_the_shorter_skeleton_goes_first():
+    """hook-left: the hook joined and pushing with the arm that joined it bounds dearer at the
+    sequence level than the same with the hook handed to the other arm first (its velocity cost
+    splits the motion over one keyframe more). The four actions go first, and a retry of the five
+    does not take its turn before them; the retry of the four does."""
+    from lgp_cli.optim.result import Plan
+
+    scene = load_scene(SCENES / "creation" / "hook-left.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_creation.g"))
+    search = Search(problem.logic, problem.start, World(scene), "hook-left", "tool_creation",
+                    SearchOptions(max_depth=5))
+    push, ball = "(push stickTip redBall table1)", "(grasp baxterR redBall)"
+    joined = _walk(search, "(grasp baxterL stick)", "(attach stickEnd tipBase baxterL)", push, ball)
+    handed = _walk(search, "(grasp baxterR stick)", "(attach stickEnd tipBase baxterR)",
+                   "(handover baxterR stick baxterL)", push, ball)
+    levels = ("pose", "sequence", "path")
+    ok = LevelResult("sequence", True, "converged", 1.0, 0.0, 0.0, 10, 0.1, 1e-3)
+    late = LevelResult("path", False, "time limit", 9.0, 0.2, 0.0, 100, 5.0, 1e-3, timed_out=True)
+    for node in (joined, handed):
+        node.results["sequence"] = ok
+    search._path = [(4.2, handed), (10.4, joined)]
+    assert search._pop_path() == (joined, levels)
+    assert search._pop_path() == (handed, levels)
+    search._apply(handed, levels, Plan("hook-left", "tool_creation", handed.skeleton(), (), levels=[ok, late]))
+    assert search._evidence(handed) == 0
+    search._queue_path(10.4, joined)
+    assert search._pop_path() == (joined, levels)  # fresh and shorter: before the five actions' retry
+    search._apply(joined, levels, Plan("hook-left", "tool_creation", joined.skeleton(), (), levels=[ok, late]))
+    assert search._pop_path() == (joined, levels)  # a retry's turn: the shorter retry
+    assert search._pop_path() == (handed, levels)
 
 
 def test_a_failure_counts_against_an_objects_chain_only_where_one_of_its_decisions_acts():

@@ -474,21 +474,26 @@ class Search:
         return None
 
     def _pop_path(self, patient: bool = False) -> tuple[Node, tuple[str, ...]] | None:
-        """The next path candidate: least evidence against it first, then the cheapest sequence bound
-        (those queued without one, whose path task solves that level, after those with one, by pose
-        cost), then the oldest. Evidence: its own time-outs that ended far from feasible (CLOSE_CALL),
-        the failed path bounds among skeletons of the same rules (a wreck counts twice), and their
-        time-outs after the first. So a pattern whose paths fail, such as a throw that must hit, waits
-        behind patterns not yet tried; a candidate that ran out of its short first limit comes back,
-        with three times as long, before a pattern that keeps failing gets one more try (first, if it
-        was a close call); and one time-out says little of the rules (a hit's path that needs longer),
-        but a pattern whose candidates keep running out of time yields the path slot (two-sticks: ten
-        5 s time-outs of struck sticks sliding into the ball held up its attach). The evidence ages
-        while the candidate waits (`_aged`), so that it does not wait for ever. Retries and fresh
-        candidates take turns: every other time the best retry with no more evidence than the best
-        candidate goes first, or cheaper fresh candidates, arriving all the time, would keep a retry
-        waiting however little was against it (hook-in-line's attach, its first 5 s spent on the
-        start guesses and the sequence level solved afresh, waited 110 s behind untried variants).
+        """The next path candidate: least evidence against it first, then the fewest actions, then the cheapest
+        sequence bound (those queued without one, whose path task solves that level, after those with one, by
+        pose cost), then the oldest. Fewest actions before cost: the sequence level's velocity cost between
+        keyframes falls with every keyframe more that a motion passes (a motion Δ in one phase costs Δ²/h, in
+        two phases half of it), so costs of skeletons of different lengths do not compare (hook-left: grasp,
+        attach, push, grasp bounds at 10.4 and waited behind eight other variants, six of them of five actions
+        — a handover, a break, a second push or strike — that bound at 3.1–9.8, whose paths all failed; it was
+        found after 65 s, and after 28 s behind the two of four actions). Evidence: its own time-outs that
+        ended far from feasible (CLOSE_CALL), the failed path bounds among skeletons of the same rules (a wreck
+        counts twice), and their time-outs after the first. So a pattern whose paths fail, such as a throw that
+        must hit, waits behind patterns not yet tried; a candidate that ran out of its short first limit comes
+        back, with three times as long, before a pattern that keeps failing gets one more try (first, if it was
+        a close call); and one time-out says little of the rules (a hit's path that needs longer), but a
+        pattern whose candidates keep running out of time yields the path slot (two-sticks: ten 5 s time-outs
+        of struck sticks sliding into the ball held up its attach). The evidence ages while the candidate waits
+        (`_aged`), so that it does not wait for ever. Retries and fresh candidates take turns: every other time
+        the best retry with no more evidence and no more actions than the best candidate goes first, or cheaper
+        fresh candidates, arriving all the time, would keep a retry waiting however little was against it
+        (hook-in-line's attach, its first 5 s spent on the start guesses and the sequence level solved afresh,
+        waited 110 s behind untried variants).
 
         `patient`: the best waits while fewer than PATIENCE times its evidence squared pose bounds were
         applied since the last path bound ended (06: a ball struck straight at the bucket, tried
@@ -501,11 +506,11 @@ class Search:
         aged = {e[1].id: self._aged(e[1]) for e in free}
 
         def order(e):
-            return aged[e[1].id], "sequence" not in e[1].results, e[0], e[1].id
+            return aged[e[1].id], e[1].depth, "sequence" not in e[1].results, e[0], e[1].id
 
         best = min(free, key=order)
         retry = min((e for e in free if e[1].id in self._attempts), key=order, default=None)
-        if retry is not None and not self._retry_last and aged[retry[1].id] <= aged[best[1].id]:
+        if retry is not None and not self._retry_last and order(retry)[:2] <= order(best)[:2]:
             best = retry
         if patient and self._poses_since_path < PATIENCE * aged[best[1].id] ** 2:
             return None
