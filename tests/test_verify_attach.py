@@ -111,6 +111,18 @@ def test_a_hook_attached_in_the_scene_is_carried_whole(run, world):
     assert "the scene" in worst.detail
 
 
+def test_a_pre_attached_tip_swung_fast_rides_with_the_shaft_between_slices(run, world, tmp_path):
+    """The hook swung through a radian and more within two slices: between them its tip rides with the
+    shaft as one body (along its own chord it cut into the joint, as the pre-attached sticks of
+    tool_use_pieces/problem-03 did by 1 mm); the chord is what the shaft's swing would cut."""
+    spec = still(world)
+    move_arm(world, spec, "right", ramp(4, 6), HOOK, swing={"s0": 1.2, "e1": -0.6})
+    spec.mode("hookStick", "stable", "baxterR", 0, T - 1)
+    report = verify_file(spec.write(tmp_path / "plan.json", SCENE), world=world, substeps=4)
+    assert report.valid, report.to_text()
+    assert report.worst("collision").amount == 0.0
+
+
 def test_a_pre_attached_tip_slipping_off_fails_attached_position(run, world):
     spec = carried_hook(world)
     for frame in ("hookBase", "hookPusher"):

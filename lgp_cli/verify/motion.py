@@ -13,6 +13,7 @@ so every check sees one consistent motion.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -99,9 +100,12 @@ def _unknown(name: str, known, what: str) -> VerifyError:
 class Motion:
     """The plan's motion over the scene's frames (see module docstring)."""
 
-    def __init__(self, model: KinModel, home: Kinematics, plan: PlanData, shaped: frozenset[str] = frozenset()) -> None:
-        """`shaped`: frames with a shape, which the plan should list (a warning names those it does not)."""
-        self.model, self.plan, self.shaped = model, plan, shaped
+    def __init__(self, model: KinModel, home: Kinematics, plan: PlanData, shaped: frozenset[str] = frozenset(),
+                 joined: Callable[[set[str]], set[str]] = lambda roots: roots) -> None:
+        """`shaped`: frames with a shape, which the plan should list (a warning names those it does not).
+        `joined`: rigid-body roots -> those and the roots the scene attaches to them (the pieces of one
+        tool, `geometry.attached_roots`), which ride together between slices as one rigid body does."""
+        self.model, self.plan, self.shaped, self.joined = model, plan, shaped, joined
         self.times = plan.times
         self.warnings: list[str] = []
         F = len(model.names)
@@ -234,16 +238,18 @@ class Motion:
 
     @cached_property
     def _rigid_mates(self) -> dict[int, list[int]]:
-        """For each listed frame with modes, the listed frames of its rigid body that have none (a
-        hook's tip beside its shaft): between slices they ride with it, not along their own chord."""
+        """For each listed frame with modes, the listed frames of its rigid body, or of a piece the scene
+        attaches to it, that have none (a hook's tip beside its shaft): between slices they ride with it,
+        not along their own chord (which cut 1–5 mm into the joint of pre-attached sticks swung by the
+        hand). A piece with no mode is never broken off: a break gives it one."""
         model = self.model
         moded = {m.frame for m in self.plan.modes}
         listed = [model.names[i] for i in self.given]
         out: dict[int, list[int]] = {}
         for f in listed:
             if f in moded:
-                root = model.rigid_root(f)
-                mates = [model.index[g] for g in listed if g != f and g not in moded and model.rigid_root(g) == root]
+                roots = self.joined({model.rigid_root(f)})
+                mates = [model.index[g] for g in listed if g != f and g not in moded and model.rigid_root(g) in roots]
                 if mates:
                     out[model.index[f]] = mates
         return out
