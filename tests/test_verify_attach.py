@@ -123,6 +123,20 @@ def test_a_pre_attached_tip_swung_fast_rides_with_the_shaft_between_slices(run, 
     assert report.worst("collision").amount == 0.0
 
 
+def test_a_pre_attached_tip_with_a_mode_of_its_own_leads_its_own_frames(world, tmp_path):
+    """Once the hook's tip has a mode (broken off: it flies), its pusher rides with the tip's base
+    between slices, not with the shaft the scene attached it to."""
+    from lgp_cli.verify.context import build_context
+    from lgp_cli.verify.plan_file import read_plan
+
+    spec = carried_hook(world).mode("hookBase", "dynamic", None, 6, T - 1)
+    motion = build_context(read_plan(spec.write(tmp_path / "plan.json", SCENE)), world, 1e-3, 1).motion
+    index = world.model.index
+    mates = {world.model.names[f]: {world.model.names[g] for g in gs} for f, gs in motion._rigid_mates.items()}
+    assert mates["hookBase"] == {"hookPusher"} and "hookPusher" not in mates.get("hookStick", set()), mates
+    assert index["hookEnd"] in motion._rigid_mates[index["hookStick"]]
+
+
 def test_a_pre_attached_tip_slipping_off_fails_attached_position(run, world):
     spec = carried_hook(world)
     for frame in ("hookBase", "hookPusher"):

@@ -12,7 +12,7 @@ import numpy as np
 from ..kin.world import World
 from ..lang.scene import DEFAULT_MASS, Scene
 from .errors import VerifyError
-from .geometry import Group, attached_roots, group_of
+from .geometry import Group, group_of
 from .motion import Motion, Points, Snapshot, home_snapshot
 from .plan_file import KeyEvent, Physics, PlanData, Segment
 
@@ -93,6 +93,5 @@ def build_context(plan: PlanData, world: World, tolerance: float, substeps: int)
     """Check the plan's names against the scene and set up the motion; raises VerifyError."""
     _check_names(plan, world.scene)
     shaped = frozenset(f.name for f in world.scene.frames.values() if f.shape is not None)
-    motion = Motion(world.model, world.home, plan, shaped,
-                    lambda roots: attached_roots(world.model, world.scene, roots))
+    motion = Motion(world.model, world.home, plan, shaped, world.scene)
     return Context(plan, world, motion, tolerance, substeps)

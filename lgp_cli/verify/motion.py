@@ -13,7 +13,6 @@ so every check sees one consistent motion.
 from __future__ import annotations
 
 import difflib
-from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -23,7 +22,9 @@ from ..kin.errors import KinError
 from ..kin.fk import Kinematics, forward
 from ..kin.model import KinModel
 from ..kin.pairs import robot_of
+from ..lang.scene import Scene
 from .errors import VerifyError
+from .geometry import attached_roots
 from .plan_file import PlanData
 from .rotations import quat_to_matrix, slerp
 
@@ -101,11 +102,10 @@ class Motion:
     """The plan's motion over the scene's frames (see module docstring)."""
 
     def __init__(self, model: KinModel, home: Kinematics, plan: PlanData, shaped: frozenset[str] = frozenset(),
-                 joined: Callable[[set[str]], set[str]] = lambda roots: roots) -> None:
+                 scene: Scene | None = None) -> None:
         """`shaped`: frames with a shape, which the plan should list (a warning names those it does not).
-        `joined`: rigid-body roots -> those and the roots the scene attaches to them (the pieces of one
-        tool, `geometry.attached_roots`), which ride together between slices as one rigid body does."""
-        self.model, self.plan, self.shaped, self.joined = model, plan, shaped, joined
+        `scene`: its attachments join pieces that ride together between slices (`_rigid_mates`)."""
+        self.model, self.plan, self.shaped, self.scene = model, plan, shaped, scene
         self.times = plan.times
         self.warnings: list[str] = []
         F = len(model.names)
@@ -238,17 +238,21 @@ class Motion:
 
     @cached_property
     def _rigid_mates(self) -> dict[int, list[int]]:
-        """For each listed frame with modes, the listed frames of its rigid body, or of a piece the scene
-        attaches to it, that have none (a hook's tip beside its shaft): between slices they ride with it,
-        not along their own chord (which cut 1–5 mm into the joint of pre-attached sticks swung by the
-        hand). A piece with no mode is never broken off: a break gives it one."""
+        """For each listed frame with modes, the listed frames of its rigid body that have none (a
+        hook's tip beside its shaft), and those of a piece the scene attaches to it if no frame of that
+        piece has a mode (a piece broken off gets one, and then its own frames follow it): between slices
+        they ride with it, not along their own chord (which cut 1–5 mm into the joint of pre-attached
+        sticks swung by the hand)."""
         model = self.model
         moded = {m.frame for m in self.plan.modes}
+        moded_roots = {model.rigid_root(f) for f in moded}
         listed = [model.names[i] for i in self.given]
         out: dict[int, list[int]] = {}
         for f in listed:
             if f in moded:
-                roots = self.joined({model.rigid_root(f)})
+                root = model.rigid_root(f)
+                joined = attached_roots(model, self.scene, {root}) - moded_roots if self.scene else set()
+                roots = joined | {root}
                 mates = [model.index[g] for g in listed if g != f and g not in moded and model.rigid_root(g) in roots]
                 if mates:
                     out[model.index[f]] = mates
