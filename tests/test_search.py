@@ -592,6 +592,23 @@ def test_a_skeleton_that_returns_to_a_logic_state_it_met_ranks_two_steps_deeper(
     assert _walk(search, "(grasp baxterR stick)", "(push stickTip redBall table1)").revisits == 0
 
 
+def test_a_moving_object_caught_and_thrown_again_is_no_loop():
+    """On 06 the ball struck into a slide, caught and thrown on towards the bucket is in motion twice
+    with the box in the same hand: the logic states match, but the ball does not lie where it lay (it
+    moves, and the logic says nowhere where). So the plan ranks by its six actions, not as a loop,
+    and placing the box where it lay still is one."""
+    scene = load_scene(SCENES / "tool_use" / "problem-06.g")
+    problem = make_problem(scene, load_domain(DOMAINS / "tool_use.g"))
+    search = Search(problem.logic, problem.start, World(scene), "p06", "tool_use", SearchOptions())
+    caught = ("(grasp baxterR box)", "(handover baxterR box baxterL)", "(hitSlide box blueBall table1)",
+              "(grasp baxterR blueBall)", "(throw baxterR blueBall)")
+    node = _walk(search, *caught)
+    assert node.state.untagged() == node.parent.parent.state.untagged()  # as after the blow
+    plan = _walk(search, *caught, "(place3 blueBall bucket)")
+    assert (node.revisits, plan.revisits) == (0, 0) and search.rank(plan) == (6, plan.id)
+    assert _walk(search, "(grasp baxterR box)", "(place baxterR box table1)").revisits == 1
+
+
 def test_a_tool_thrown_or_a_piece_struck_ranks_two_steps_deeper_but_the_goals_own_object_does_not():
     """awkward-folded-sticks: throwing a stick, or striking the piece broken off it, sets an object the
     goal does not name moving, and ranks the node two steps deeper, so that the six-action plan that

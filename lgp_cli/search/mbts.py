@@ -35,8 +35,9 @@ PREFIX_WORTH = 3  # a failed goal's prefix gets its own pose bound if it has thi
 PATH_AGING = 3  # path bounds applied while a candidate waits that offset one unit of evidence against it (`_aged`)
 PATIENCE = 4  # pose bounds a suspect path candidate waits for, per unit of evidence against it (`_pop_path`)
 LOOP_RANK = 2  # a step back to a logic state met earlier on the path (not the one it starts from: a push
-# changes no fact) ranks its node this much deeper: such a skeleton does symbolically what a shorter
-# one does (place the box, grasp it again), and on 06 two of three six-action goals have one
+# changes no fact; nor one in which something moves, `_loops`) ranks its node this much deeper: such a
+# skeleton does symbolically what a shorter one does (place the box, grasp it again), and on 06 two of
+# three six-action goals have one
 LAUNCH_RANK = 2  # a decision that sets an object the goal does not name moving by force (a tool thrown, a
 # piece struck) ranks its node this much deeper: no plan found on our scenes has one (awkward-folded-sticks:
 # two thirds of the goals of depth 5 threw a stick or struck a piece broken off, each a wreck on the path,
@@ -344,7 +345,7 @@ class Search:
                 self.stats.reordered += 1
                 continue
             child = Node(next(self.counter), node, succ, succ.state, node.depth + 1,
-                         node.revisits + (not succ.quit and succ.state.untagged() in visited),
+                         node.revisits + self._loops(succ, visited),
                          node.launches + self._launches(succ.decision),
                          node.goal_chain + self._on_goal_objects(succ.decision))
             node.children.append(child)
@@ -356,6 +357,13 @@ class Search:
                 bisect.insort(self._pose, child, key=self.rank)
             elif child.depth < self.options.max_depth:
                 heapq.heappush(self._expand, (*self.rank(child), child))
+
+    def _loops(self, succ: Successor, visited: set) -> bool:
+        """Whether the decision steps back to a logic state met before on the path (`LOOP_RANK`). Not
+        while something moves (`animate`: it has to land, and the logic says nowhere where it is): a
+        ball struck into a slide, caught and thrown on is in motion twice with the same facts, but not
+        from the same place (06's plan: rank 8 as a loop, bounded after 16 s of the search's 22)."""
+        return not succ.quit and succ.state.untagged() in visited and not self._facts(succ.state, "animate", 1)
 
     def _idle_hold(self, goal: Node) -> str | None:
         """A decision on the goal's path that only changes who holds what (TAKE_HOLD) and whose
