@@ -471,24 +471,23 @@ def test_a_failure_counts_against_an_objects_chain_only_where_one_of_its_decisio
         assert search._evidence(push) == against, worst
 
 
-def test_path_bounds_take_all_the_workers_while_enough_candidates_with_nothing_against_them_wait():
-    """Two workers: with PATH_BACKLOG path candidates and no evidence against any, both take a path
-    bound; with fewer, one does, and the other explores."""
-    from lgp_cli.search.mbts import PATH_BACKLOG
+def test_path_bounds_take_all_the_workers_while_a_candidate_with_nothing_against_it_waits():
+    """Two workers: with two path candidates and no evidence against either, both take a path bound;
+    with one, or two of which one has failed paths of its rules against it, one does, and the other
+    worker explores."""
+    from lgp_cli.search.mbts import _pattern
 
     search, hit_right, hit_left, throw = _p05_hits_and_throw()
     search.options = replace(search.options, workers=2)
-    ball_hits = [_walk(search, f"(grasp {arm} blueBall)", "(hitSlide blueBall stick table1)",
-                       f"(place {arm} blueBall bucket)") for arm in ("baxterR", "baxterL")]
-    candidates = [hit_right, hit_left, throw, *ball_hits]
-    assert len(candidates) > PATH_BACKLOG
-
-    for waiting, slots in ((PATH_BACKLOG + 1, 2), (PATH_BACKLOG, 1)):
+    for waiting, against, slots in (((throw, hit_right), 0, 2), ((throw,), 0, 1), ((throw, hit_right), 2, 1)):
         search._busy.clear()
-        search._path = [(float(k), node) for k, node in enumerate(candidates[:waiting])]
+        search._failures.clear()
+        search._failures[_pattern(hit_right)] = against
+        search._path = [(float(k), node) for k, node in enumerate(waiting)]
         inflight, paths = deque(), []
         search._submit(Pool(), inflight, paths)
-        assert len(paths) == slots, waiting
+        assert len(paths) == slots, (len(waiting), against)
+        assert paths[0][0] is throw
 
 
 def test_path_candidates_with_evidence_against_them_wait_for_pose_bounds_the_more_the_more_evidence():

@@ -42,9 +42,6 @@ LAUNCH_RANK = 2  # a decision that sets an object the goal does not name moving 
 # piece struck) ranks its node this much deeper: no plan found on our scenes has one (awkward-folded-sticks:
 # two thirds of the goals of depth 5 threw a stick or struck a piece broken off, each a wreck on the path,
 # and its break-then-attach plan of six actions waited behind them); a ranking, not a pruning (README)
-PATH_BACKLOG = 4  # this many path candidates with no evidence against them waiting may take all the workers,
-# not half: on the creation scenes each attach variant's failed path takes 5-10 s, and the one whose path
-# holds (hook-in-line's, hook-long-tip's) waited behind a dozen of them with one path slot (README)
 GOAL_CHAIN_RANK = 2  # a goal skeleton whose decisions on the goal's objects are those of goals whose pose
 # bounds all failed ranks this much deeper for each of those failures: on 06 the ball struck from rest
 # straight at the bucket fails at the pose level whatever the box does before the blow (grasped by
@@ -527,10 +524,10 @@ class Search:
         self._retry_last = node.id in self._attempts
         return node, ("pose", "sequence", "path")
 
-    def _backlog(self) -> bool:
-        """Whether at least PATH_BACKLOG path candidates with no evidence against them wait."""
-        clear = (e for e in self._path if e[1].id not in self._busy and not e[1].infeasible and self._aged(e[1]) == 0)
-        return next(itertools.islice(clear, PATH_BACKLOG - 1, None), None) is not None  # counts up to PATH_BACKLOG
+    def _clean_waiting(self) -> bool:
+        """Whether a path candidate with no evidence against it waits: it may take a worker beside the
+        path bound already running (`_submit`)."""
+        return any(e[1].id not in self._busy and not e[1].infeasible and self._aged(e[1]) == 0 for e in self._path)
 
     def _aged(self, node: Node) -> int:
         """The evidence against a waiting path candidate less one for every PATH_AGING path bounds
@@ -677,7 +674,11 @@ class Search:
     def _submit(self, pool, inflight: deque, paths: list) -> None:
         """Keep the workers busy: several bounds per worker in flight, path bounds on half of the
         workers at most while other bounds wait (they take longest, and the others keep exploring),
-        on all of them when nothing else is left or PATH_BACKLOG candidates wait. A path bound waits
+        on all of them when nothing else is left or a candidate with no evidence against it waits: a
+        failing path with its retries holds its worker for 5-12 s, and the plan's path, its sequence
+        bound done, waited behind it (06: from 5.4 to 10.2 s of 12.2, 06's plan then found in
+        7.4-7.6 s; the creation scenes' attach variants, a dozen failing before hook-in-line's and
+        hook-long-tip's held, README). A path bound waits
         while a sequence bound is being computed: that one may rank cheaper, and takes a second where
         a path takes several (07's first sequence bound, a hit, came 1.2 s before its push's; the
         hit's path took the slot for 5.8 s and failed). Unless `ordered`, a path bound does not hold
@@ -688,7 +689,7 @@ class Search:
             running = len(paths) + sum(1 for _, levels, _ in inflight if levels[-1] == "path")
             ranking = any(levels[-1] == "sequence" for _, levels, _ in inflight)
             half = max(workers // 2, 1)
-            slots = workers if half <= running < workers and self._backlog() else half  # only asked when it decides
+            slots = workers if half <= running < workers and self._clean_waiting() else half  # asked when it decides
             task = self._next_task(allow_path=running < slots and not ranking)
             if task is None and running < workers and not inflight:
                 task = self._next_task(allow_path=True)
