@@ -137,6 +137,20 @@ def test_a_pre_attached_tip_with_a_mode_of_its_own_leads_its_own_frames(world, t
     assert index["hookEnd"] in motion._rigid_mates[index["hookStick"]]
 
 
+def test_attached_pieces_are_joined_through_pieces_without_a_motion_of_their_own_only():
+    """A chain of four attached pieces a-b-c-d, c with a motion of its own: from a, b and c are joined,
+    d hangs on c and goes with it, not with a; from c itself the whole chain."""
+    from types import SimpleNamespace
+
+    from lgp_cli.verify.geometry import attached_roots
+
+    model = SimpleNamespace(rigid_root=lambda f: f)
+    scene = SimpleNamespace(attachments=[SimpleNamespace(first=a, second=b) for a, b in ("ab", "cb", "cd")])
+    assert attached_roots(model, scene, {"a"}, frozenset("ac")) == {"a", "b", "c"}
+    assert attached_roots(model, scene, {"c"}, frozenset("ac")) == {"a", "b", "c", "d"}
+    assert attached_roots(model, scene, {"a"}) == {"a", "b", "c", "d"}
+
+
 def test_a_pre_attached_tip_slipping_off_fails_attached_position(run, world):
     spec = carried_hook(world)
     for frame in ("hookBase", "hookPusher"):

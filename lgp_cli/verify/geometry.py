@@ -27,17 +27,18 @@ def group_of(model: KinModel, is_robot: np.ndarray, frame: str) -> Group:
     return ("body", model.rigid_root(frame))
 
 
-def attached_roots(model: KinModel, scene: Scene, roots: set[str]) -> set[str]:
+def attached_roots(model: KinModel, scene: Scene, roots: set[str], stop: frozenset[str] = frozenset()) -> set[str]:
     """`roots` (rigid-body roots) and every root joined to one of them, directly or through others, by an
-    attachment the scene declares: the pieces of one tool move together."""
+    attachment the scene declares: the pieces of one tool move together. Roots in `stop` other than
+    `roots` are reached but not gone through (a piece with a motion of its own leads what hangs on it)."""
     out = set(roots)
     pairs = [(model.rigid_root(a.first), model.rigid_root(a.second)) for a in scene.attachments]
     grown = True
     while grown:
         grown = False
-        for a, b in pairs:
-            if (a in out) != (b in out):
-                out |= {a, b}
+        for a, b in (*pairs, *((b, a) for a, b in pairs)):
+            if a in out and b not in out and (a in roots or a not in stop):
+                out.add(b)
                 grown = True
     return out
 

@@ -245,15 +245,15 @@ class Motion:
         sticks swung by the hand)."""
         model = self.model
         moded = {m.frame for m in self.plan.modes}
-        moded_roots = {model.rigid_root(f) for f in moded}
+        moded_roots = frozenset(model.rigid_root(f) for f in moded)
         listed = [model.names[i] for i in self.given]
+        bodies = {root: ((attached_roots(model, self.scene, {root}, moded_roots) - moded_roots) | {root}
+                         if self.scene else {root}) for root in moded_roots}
         out: dict[int, list[int]] = {}
         for f in listed:
             if f in moded:
-                root = model.rigid_root(f)
-                joined = attached_roots(model, self.scene, {root}) - moded_roots if self.scene else set()
-                roots = joined | {root}
-                mates = [model.index[g] for g in listed if g != f and g not in moded and model.rigid_root(g) in roots]
+                body = bodies[model.rigid_root(f)]
+                mates = [model.index[g] for g in listed if g != f and g not in moded and model.rigid_root(g) in body]
                 if mates:
                     out[model.index[f]] = mates
         return out
