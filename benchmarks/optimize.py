@@ -30,6 +30,7 @@ CASES = [
     ("05 throw", "scenes/tool_use/problem-05.g",
      "(grasp baxterL blueBall) (throw baxterL blueBall) (place3 blueBall bucket)"),
 ]
+TARGETS = {"pose": 0.05, "sequence": 0.2, "path": 1.0}  # [s] median wall time per level on a 2-core machine
 
 
 def main() -> None:
@@ -41,8 +42,8 @@ def main() -> None:
     domain = load_domain(ROOT / "domains/tool_use.g")
     print(f"machine: {describe()}")
     print(f"collisions: {args.collisions}, medians over {args.runs} runs\n")
-    print("| skeleton | level | feasible | seconds | iterations | max eq | max ineq |")
-    print("|---|---|---|---|---|---|---|")
+    print("| skeleton | level | feasible | seconds | target | iterations | max eq | max ineq |")
+    print("|---|---|---|---|---|---|---|---|")
     for label, scene_path, text in CASES:
         scene = load_scene(ROOT / scene_path)
         problem = make_problem(scene, domain)
@@ -55,11 +56,13 @@ def main() -> None:
         for i, level in enumerate(("pose", "sequence", "path")):
             results = [r.levels[i] for r in runs if len(r.levels) > i]
             if not results:
-                print(f"| {label} | {level} | not reached | | | | |")
+                print(f"| {label} | {level} | not reached | | | | | |")
                 continue
             feasible = sum(r.feasible for r in results)
-            print(f"| {label} | {level} | {feasible}/{len(results)} | "
-                  f"{statistics.median(r.seconds for r in results):.2f} | "
+            seconds = statistics.median(r.seconds for r in results)
+            met = "met" if seconds <= TARGETS[level] else "over"
+            print(f"| {label} | {level} | {feasible}/{len(results)} | {seconds:.2f} | "
+                  f"≤ {TARGETS[level]:g} s, {met} | "
                   f"{statistics.median(r.iterations for r in results):.0f} | "
                   f"{statistics.median(r.max_eq for r in results):.1e} | "
                   f"{statistics.median(r.max_ineq for r in results):.1e} |")
