@@ -33,10 +33,11 @@ def attached_roots(model: KinModel, scene: Scene, roots: set[str], stop: frozens
     `roots` are reached but not gone through (a piece with a motion of its own leads what hangs on it)."""
     out = set(roots)
     pairs = [(model.rigid_root(a.first), model.rigid_root(a.second)) for a in scene.attachments]
+    edges = pairs + [(b, a) for a, b in pairs]  # an attachment joins both ways
     grown = True
     while grown:
         grown = False
-        for a, b in (*pairs, *((b, a) for a, b in pairs)):
+        for a, b in edges:
             if a in out and b not in out and (a in roots or a not in stop):
                 out.add(b)
                 grown = True
